@@ -298,3 +298,31 @@ def test_four_stroke_orders_never_exceed_max_order():
     from torsionlab.campbell import four_stroke_orders
     np.testing.assert_array_equal(four_stroke_orders(12.0), np.arange(1, 25) / 2)
     assert four_stroke_orders(12.3)[-1] == 12.0  # rounding 24.6 up would add order 12.5
+
+
+def test_self_consistent_iteration_ends_at_the_rounding_level():
+    """A tolerance below the eigen-solver's rounding still converges, to the same modes.
+
+    A very soft mode next to stiff elements carries an absolute rounding error of about
+    ε·λ_max/(2ω) in ω, which can exceed a relative ``tol``; the iteration must then stop
+    once the steps no longer shrink (machine-independent: ``tol`` = 1e-17 is below ε).
+    """
+    s = model_from_dict({
+        "nodes": [{"name": "a", "inertia": 2.0e2}, {"name": "b", "inertia": 0.02},
+                  {"name": "c", "inertia": 3.0}, {"name": "d", "inertia": 1.4e2}],
+        "elements": [
+            {"type": "spring", "name": "S", "from": "a", "to": "b", "stiffness": 1.6e8},
+            {"type": "spring", "name": "M", "from": "b", "to": "c", "stiffness": 6.0e7},
+            {"type": "coupling", "name": "C", "from": "c", "to": "d", "static_stiffness": 2e6,
+             "natural_frequency_hz": 66.0, "damping_factor": 0.08},
+            {"type": "spring", "name": "W", "from": "d", "to": "ground", "stiffness": 1.1e3}],
+    }).for_gear()
+    ref = self_consistent_modes(s)                 # tol 1e-10
+    tight = self_consistent_modes(s, tol=1e-17)    # below ε: ends by the rounding rule
+    np.testing.assert_allclose(tight.omega, ref.omega, rtol=1e-9)
+    # the fixed point holds, by a second eigen path (unbatched ``modes``), to the rounding
+    # level ε·λ_max/(2ω²) relative (×10) that the soft mode's ω has at all
+    lam_max = tight.omega.max() ** 2
+    for i, w in enumerate(tight.omega):
+        rel = max(1e-10, 10 * np.finfo(float).eps * lam_max / (2 * w ** 2))
+        assert modes(s, element_stiffness=s.stiffness_values(w)).omega[i] == pytest.approx(w, rel=rel)

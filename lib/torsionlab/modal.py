@@ -197,6 +197,9 @@ def modes(system: System, omega: float = 0.0, element_stiffness=None,
                        np.tile(k, (len(flex), 1)), "static")
 
 
+_SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
+
+
 def self_consistent_modes(system: System, tol: float = 1e-10, max_iter: int = 500,
                           n_modes: int | None = None) -> ModalResult:
     """Modes with every frequency-dependent element taken at the mode's own frequency.
@@ -214,7 +217,9 @@ def self_consistent_modes(system: System, tol: float = 1e-10, max_iter: int = 50
     ----------
     system : System
     tol : float
-        Relative convergence tolerance on ω.
+        Relative convergence tolerance on ω. A mode whose relative step is at most
+        √ε and has stopped shrinking (it is at the eigen-solver's rounding level, which
+        for a very soft mode can exceed ``tol``) counts as converged.
     max_iter : int
     n_modes : int, optional
         Only the lowest ``n_modes`` flexible modes.
@@ -239,11 +244,21 @@ def self_consistent_modes(system: System, tol: float = 1e-10, max_iter: int = 50
                            static.rigid_shapes_dof, static.element_stiffness[:m], "self-consistent")
     w = static.omega[:m].copy()
     idx = np.arange(m)
+    step_prev = np.full(m, np.inf)
+    stalls = np.zeros(m, dtype=int)
     for _ in range(max_iter):
         k = system.stiffness_values(w)  # (m, n_el): mode i's train at its own frequency
         lam, phi = batched_eigen(system, k)
         w_new = np.sqrt(np.maximum(lam[idx, nr + idx], 0.0))
-        done = np.all(np.abs(w_new - w) <= tol * w_new)
+        step = np.abs(w_new - w) / np.where(w_new > 0, w_new, 1.0)
+        # a mode whose relative step is already at the eigen-solver's rounding level and no
+        # longer shrinks has converged as far as the arithmetic allows: a very soft mode
+        # (ω ≪ the largest ω) carries an absolute rounding error ≈ ε·λ_max/(2ω) that can
+        # exceed ``tol`` relative; the contraction (slope < 1/2) halves any real step, so
+        # two steps in a row that do not halve are rounding
+        stalls = np.where((step <= _SQRT_EPS) & (step >= 0.5 * step_prev), stalls + 1, 0)
+        done = np.all((step <= tol) | (stalls >= 2))
+        step_prev = step
         w = w_new
         if done:
             break
