@@ -264,3 +264,20 @@ def test_ratio_between_named_nodes(tmp_path, capsys):
     d["gears"]["1"]["ratio_between"] = ["a", "nowhere"]
     rc, _, err = run(["modes", write(tmp_path, d), "--gear", "1"], capsys)
     assert rc == 2 and "ratio_between" in err and "nowhere" in err
+
+
+def test_modes_cold_start_imports_neither_pandas_nor_the_assessment(tmp_path):
+    """``torsionlab modes`` on a model with an ``assessment:`` section imports only what it uses.
+
+    The section is validated through ``torsionlab.assessment.data``; the package's other
+    modules (pandas, scipy.optimize, the forced-response solvers) stay unloaded: they were
+    0.7 s of the CLI's 1.6 s cold start (issue 15 item 5). Checked in a fresh interpreter.
+    """
+    code = ("import sys; from torsionlab.cli import main; "
+            "rc = main(['modes', 'data/paper_powertrain.yaml', '--gear', '6', '--json']); "
+            "sys.stdout = sys.__stderr__; "
+            "print(sorted(m for m in ('pandas', 'scipy.optimize', 'torsionlab.assessment.core', "
+            "'torsionlab.forced') if m in sys.modules), rc)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.strip().splitlines()[-1] == "[] 0"

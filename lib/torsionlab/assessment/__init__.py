@@ -13,10 +13,30 @@
   study samples) in one vectorised evaluation on the shared modal base (the engine of
   :func:`assess` and of the study evaluator).
 """
-from .core import COLUMNS, AssessmentResult, assess, duty_damage, limits_for, operating_range
-from .data import (DutyCycle, Limits, LoadCase, load_duty_cycle, load_limits, limits_from_dict,
-                   validate_section)
+import importlib
+
+#: public name -> submodule; imported on first use (PEP 562), so that loading a model whose
+#: ``assessment:`` key is validated (``.data``) does not import pandas, scipy.optimize and the
+#: forced-response solvers (the CLI's cold start, issue 15)
+_LAZY = {**{n: "core" for n in ("COLUMNS", "AssessmentResult", "assess", "duty_damage", "limits_for",
+                                "operating_range")},
+         **{n: "data" for n in ("DutyCycle", "Limits", "LoadCase", "load_duty_cycle", "load_limits",
+                                "limits_from_dict", "validate_section")}}
 
 __all__ = ["assess", "AssessmentResult", "COLUMNS", "duty_damage", "limits_for", "operating_range",
            "Limits", "LoadCase", "DutyCycle", "load_limits", "limits_from_dict", "load_duty_cycle",
            "validate_section"]
+
+
+def __getattr__(name):
+    try:
+        module = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
