@@ -305,10 +305,13 @@ def simulate_sweep(rig: BenchRig, spec: SweepSpec, fs: float, rtol: float = 1e-8
         wmax = 2 * np.pi * max(f_a, f_a + rate * (b - a), rig.omega0 / (2 * np.pi))
         w_a, w_r = 2 * np.pi * f_a, np.pi * rate
 
-        def rhs(tt, yy, a=a, ph_a=ph_a, w_a=w_a, w_r=w_r):
-            d, v = yy
+        # Python floats (tolist) and bound locals: the integrators call this ~10⁵–10⁶
+        # times; float64 scalars cost 3× more per call for the same IEEE arithmetic
+        def rhs(tt, yy, a=a, ph_a=ph_a, w_a=w_a, w_r=w_r, Tm=Tm, Ta=Ta, k1=k1, k3=k3, c=c,
+                J=J, sin=math.sin):
+            d, v = yy.tolist()
             s = tt - a
-            T1 = Tm + Ta * math.sin(ph_a + w_a * s + w_r * s * s)
+            T1 = Tm + Ta * sin(ph_a + w_a * s + w_r * s * s)
             return (v, (T1 - k1 * d - k3 * d * d * d - c * v) / J)
 
         atol = [1e-9 * scale, 1e-9 * scale * wmax]

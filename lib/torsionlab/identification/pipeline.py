@@ -11,7 +11,8 @@ from .harmonic_balance import MAX_START_POINTS, check_resonance_inside, hb_fit, 
 from .io import FRFData, RawRecord, read_bench_csv, validate_frf
 from .paper_method import paper_fit
 
-__all__ = ["identify", "identify_frf", "to_frf"]
+__all__ = ["identify", "identify_frf", "identify_raw", "identify_record", "identify_series",
+           "to_frf", "same_points"]
 
 
 def to_frf(data, **extract_kw) -> FRFData:
@@ -110,12 +111,40 @@ def identify(data, inertia: float | None = None, **kw):
     return identify_frf(validate_frf(data), inertia, **kw)
 
 
-def identify_raw(rec: RawRecord, inertia: float | None = None, **kw):
+def same_points(a: FRFData, b: FRFData) -> bool:
+    """True when two point sets are the same input to :func:`identify_frf`: equal (bit for
+    bit) frequencies, amplitudes and torque amplitudes, and the same mean twist, mean
+    torque, format, sweep kind and source — everything :func:`identify_frf` reads."""
+    def eq(x, y):
+        if x is None or y is None:
+            return x is None and y is None
+        return np.array_equal(np.asarray(x, float), np.asarray(y, float))
+    return (eq(a.frequency_hz, b.frequency_hz) and eq(a.amplitude_rad, b.amplitude_rad)
+            and eq(a.torque_amplitude_Nm, b.torque_amplitude_Nm)
+            and eq(a.mean_twist_rad, b.mean_twist_rad) and eq(a.mean_torque_Nm, b.mean_torque_Nm)
+            and a.fmt == b.fmt and a.kind == b.kind and a.source == b.source)
+
+
+def identify_raw(rec: RawRecord, inertia: float | None = None, *, amplitude_fit: bool = True,
+                 reuse=None, **kw):
     """Identify the coupling from a raw record: the equation of motion fitted to the
     time series (:func:`~torsionlab.identification.eom_fit.eom_fit`: no steady state,
     sweep rate or one-term truncation assumed) is the result; the amplitude points
     extracted per step/band and their harmonic-balance fit are reported beside it under
     ``amplitude_method`` (with the extractor's step report), as a cross-check.
+
+    Parameters
+    ----------
+    amplitude_fit : bool
+        ``False``: the points are extracted (they give the torque amplitude, the sweep
+        direction and the step report) but not fitted; ``amplitude_method`` says so and
+        there are no ``checks`` and no paper-method result. Every equation-of-motion
+        number is the same as with the cross-check (it does not depend on it).
+    reuse : (FRFData, IdentificationResult), optional
+        Points and their fit ``identify_frf(points, inertia, **kw)`` done before (same
+        ``inertia`` and options): when this record's extraction gives the same points
+        (:func:`same_points`) that result is the cross-check instead of fitting them again
+        (the fit is deterministic: same points, same result); otherwise the points are fitted.
     """
     from scipy import stats
     from .eom_fit import eom_fit
@@ -129,7 +158,12 @@ def identify_raw(rec: RawRecord, inertia: float | None = None, **kw):
     try:
         mu_e, w0_e = eom.value("mu_per_s"), eom.value("omega0_rad_s")
         frf = extract_frf(rec, decay=(mu_e, w0_e * np.sqrt(max(1 - (mu_e / w0_e) ** 2, 0.0))))
-        hb = identify_frf(frf, inertia, **kw)
+        if not amplitude_fit:
+            pass
+        elif reuse is not None and same_points(validate_frf(frf), reuse[0]):
+            hb = reuse[1]
+        else:
+            hb = identify_frf(frf, inertia, **kw)
     except (FitError, DataError) as exc:
         hb_error = str(exc)
     J = eom.coef["J"]
@@ -205,9 +239,37 @@ def identify_raw(rec: RawRecord, inertia: float | None = None, **kw):
         for k in ("steps", "steady_state"):
             if k in frf.extra and not isinstance(frf.extra[k], np.ndarray):
                 res.data[k] = frf.extra[k]
+    elif hb_error is None and not amplitude_fit:
+        res.extra["amplitude_method"] = {"skipped": "amplitude points extracted, not fitted "
+                                                    "(amplitude_fit=False)"}
+        for k in ("steps", "steady_state"):
+            if k in frf.extra and not isinstance(frf.extra[k], np.ndarray):
+                res.data[k] = frf.extra[k]
     else:
         res.extra["amplitude_method"] = {"error": hb_error}
     return res
+
+
+def identify_record(data, inertia: float | None = None, **kw):
+    """Both identifications of a raw record, as the report shows them side by side.
+
+    Returns ``(frf, amplitude, eom)``, equal to ``frf = to_frf(data)``,
+    ``amplitude = identify(frf, inertia, **kw)`` (harmonic balance on the points extracted
+    without a decay time) and ``eom = identify(data, inertia, **kw)`` (the equation of
+    motion on the time series, with the harmonic-balance fit of the decay-aware extraction
+    as its cross-check). The file is read once, and when both extractions give the same
+    points (every step steady: the usual case) their harmonic-balance fit is done once
+    (:func:`identify_raw`'s ``reuse``).
+    """
+    rec = data if isinstance(data, (FRFData, RawRecord)) else read_bench_csv(data)
+    if not isinstance(rec, RawRecord):
+        raise DataError("identify_record needs a raw record (time series)",
+                        source=getattr(rec, "source", str(data)), field="header",
+                        value=getattr(rec, "fmt", None))
+    frf = to_frf(rec)
+    amplitude = identify_frf(frf, inertia, **kw)
+    eom = identify_raw(rec, inertia, reuse=(frf, amplitude), **kw)
+    return frf, amplitude, eom
 
 
 def _direction_from_torque(rec) -> str:
@@ -234,6 +296,10 @@ def identify_series(paths, inertia: float, *, known=None):
         ``path → result`` of files already identified by ``identify(path, inertia=inertia)``
         (the same call, so the same result: identification is deterministic); those files
         are not identified again (the report's notebook identifies one of them before).
+
+    The other files get the equation-of-motion fit without the harmonic-balance
+    cross-check (:func:`identify_raw` with ``amplitude_fit=False``): the columns come from
+    the equation of motion only and are the same either way.
     """
     import pandas as pd
     from .stiffness_angle import fit_stiffness_angle
@@ -242,7 +308,11 @@ def identify_series(paths, inertia: float, *, known=None):
     for p in paths:
         r = done.get(str(Path(p).resolve()))
         if r is None:
-            r = identify(p, inertia=inertia)
+            data = read_bench_csv(p)
+            if not isinstance(data, RawRecord):
+                raise DataError("a stiffness-vs-twist series needs raw records (mean twist)",
+                                source=str(p), field="header", value=data.fmt)
+            r = identify_raw(data, inertia, amplitude_fit=False)
         if "mean_twist_rad" not in r.data:
             raise DataError("a stiffness-vs-twist series needs raw records (mean twist)",
                             source=str(p), field="header", value=r.data.get("format"))
