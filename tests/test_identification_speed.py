@@ -218,3 +218,14 @@ def test_bench_integration_unchanged(integrator):
     sw = sweep_for(rig, e["sweep"])
     rec = simulate_sweep(rig, sw, fs=e["fs_hz"], integrator=integrator)
     assert np.array_equal(rec["theta1_rad"], _simulate_reference(rig, sw, e["fs_hz"], integrator))
+
+
+def test_reuse_needs_the_same_inertia(monkeypatch):
+    """A fit done with another inertia is not the cross-check of this one: fitted again."""
+    rec = read_bench_csv(repo_path("data/bench/raw_stepped_down_T500.csv"))
+    frf = pipeline.to_frf(rec)
+    other = pipeline.identify_frf(frf, None)
+    calls = _counting_identify_frf(monkeypatch)
+    eom = pipeline.identify_raw(rec, 28.0, reuse=(frf, other))
+    assert len(calls) == 1
+    assert "stiffness_Nm_per_rad" in eom.to_dict()["amplitude_method"]  # fitted with J = 28

@@ -160,7 +160,8 @@ def identify_raw(rec: RawRecord, inertia: float | None = None, *, amplitude_fit:
         frf = extract_frf(rec, decay=(mu_e, w0_e * np.sqrt(max(1 - (mu_e / w0_e) ** 2, 0.0))))
         if not amplitude_fit:
             pass
-        elif reuse is not None and same_points(validate_frf(frf), reuse[0]):
+        elif reuse is not None and reuse[1].inertia == inertia and \
+                same_points(validate_frf(frf), reuse[0]):
             hb = reuse[1]
         else:
             hb = identify_frf(frf, inertia, **kw)
