@@ -2,6 +2,8 @@
 
 * a figure's PNG from one draw (:func:`nbtools._render_png`) against ``savefig`` with the tight
   box of a separate layout pass (the previous path): same size to a pixel, same picture;
+* a figure's SVG saved without savefig's dry draw against the previous ``savefig`` (place-holder
+  layout engine set, so matplotlib draws once more before writing): the same drawing;
 * ``identify_series(known=...)`` reuses an identification without changing the series;
 * the pipeline leaves prose about the paper's train out of a foreign train's report only.
 """
@@ -49,6 +51,54 @@ def test_one_draw_png_equals_savefig_with_the_tight_box(layout):
     # the layout engine is off afterwards: the SVG keeps these positions
     assert new_fig.get_layout_engine() is None or type(new_fig.get_layout_engine()).__name__ == "PlaceHolderLayoutEngine"
     assert new_fig.dpi == old_fig.dpi
+    plt.close("all")
+
+
+def _svg_parts(text: str):
+    """An SVG's text split into (markup without numbers, the numbers), clip-path ids renamed in
+    order of appearance.
+
+    matplotlib names a clip path by a hash of its rectangle at full float precision; one draw
+    more or less before the output changes the last bits of a few transforms, so an id, the
+    last written digit of a coordinate (1e-6 pt) or the sign of a zero may differ.
+    """
+    import re
+    ids = {}
+    text = re.sub(r"\bp[0-9a-f]{10}\b", lambda m: ids.setdefault(m.group(0), f"clip{len(ids)}"), text)
+    num = re.compile(r"(?<![\w#.])-?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?![\w.])")
+    return num.sub("#", text), np.array([float(x) for x in num.findall(text)])
+
+
+@pytest.mark.parametrize("layout", ["constrained", "tight", None])
+def test_svg_without_the_dry_draw_is_the_same_drawing(layout):
+    import matplotlib
+    import matplotlib.pyplot as plt
+    from torsionlab.reporting import nbtools
+    old_fig, new_fig = _figure(layout), _figure(layout)
+    for f in (old_fig, new_fig):
+        f.axes[0].set_xticks(np.arange(0, 11), [f"J{i}" for i in range(11)], rotation=90)
+    _, bbox_old = nbtools._render_png(old_fig, 150)
+    _, bbox_new = nbtools._render_png(new_fig, 150)
+    assert bbox_old.bounds == bbox_new.bounds
+    old = io.BytesIO()
+    with matplotlib.rc_context({"svg.hashsalt": "torsionlab:x"}):   # the previous path
+        old_fig.savefig(old, format="svg", bbox_inches=bbox_old, metadata={"Date": None})
+    new = io.BytesIO()
+    nbtools._save_format(new_fig, new, "svg", "x", bbox_new)
+    assert new_fig.get_layout_engine() is old_fig.get_layout_engine() or \
+        type(new_fig.get_layout_engine()) is type(old_fig.get_layout_engine())   # restored
+    (ma, xa), (mb, xb) = _svg_parts(old.getvalue().decode()), _svg_parts(new.getvalue().decode())
+    assert ma == mb                                      # the same elements, attributes, text
+    assert xa.shape == xb.shape and np.allclose(xa, xb, rtol=0, atol=1e-5)   # positions [pt]
+    plt.close("all")
+
+
+def test_svg_refuses_a_figure_whose_layout_is_not_fixed():
+    import matplotlib.pyplot as plt
+    from torsionlab.reporting import nbtools
+    fig = _figure("constrained")
+    with pytest.raises(ValueError, match="layout"):
+        nbtools._save_format(fig, io.BytesIO(), "svg", "x", None)
     plt.close("all")
 
 

@@ -135,13 +135,32 @@ def _save_format(fig, target, ext: str, name: str, bbox, dpi: int = 150):
 
     Fixed metadata and (SVG) a fixed hash salt for the clip-path/glyph ids keep the output
     byte-reproducible between builds.
+
+    The figure is saved without a layout engine: the layout has run (:func:`_render_png` or
+    :func:`_render_once` fixed the positions and left only matplotlib's place-holder engine),
+    and with any engine set, even that place-holder, ``savefig`` first draws the whole figure
+    once more without output ("to make sure constrained layout works") before the draw that
+    writes the file: half the cost of an SVG. The file is the same byte for byte
+    (``tests/test_report_figures.py``).
     """
     import matplotlib
     meta = {"Date": None} if ext == "svg" else {"Software": None}
-    with matplotlib.rc_context({"svg.hashsalt": f"torsionlab:{name}"}):
-        kw = {"dpi": dpi} if ext == "png" else {}  # SVG: vector, the figure's own dpi (as before)
-        fig.savefig(target, format=ext, bbox_inches=bbox, metadata=meta, **kw)
+    engine = fig.get_layout_engine()
+    if engine is not None and not isinstance(engine, _placeholder_engine()):
+        raise ValueError("the figure's layout has not been fixed (_render_png/_render_once first)")
+    fig._layout_engine = None   # no engine: savefig's dry draw is skipped (restored below)
+    try:
+        with matplotlib.rc_context({"svg.hashsalt": f"torsionlab:{name}"}):
+            kw = {"dpi": dpi} if ext == "png" else {}  # SVG: vector, the figure's own dpi (as before)
+            fig.savefig(target, format=ext, bbox_inches=bbox, metadata=meta, **kw)
+    finally:
+        fig._layout_engine = engine
     return target
+
+
+def _placeholder_engine():
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+    return PlaceHolderLayoutEngine
 
 
 def save_table(df, name: str, index: bool = False) -> Path | None:
