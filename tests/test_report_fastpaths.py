@@ -4,6 +4,9 @@
   box of a separate layout pass (the previous path): same size to a pixel, same picture;
 * a figure's SVG saved without savefig's dry draw against the previous ``savefig`` (place-holder
   layout engine set, so matplotlib draws once more before writing): the same drawing;
+* the peak synthesis over orders (:func:`torsionlab.forced.harmonic.synthesize`: contiguous cycle
+  matrix, small speed blocks, the Newton steps' invariants hoisted) against the previous code:
+  equal to the bit;
 * ``identify_series(known=...)`` reuses an identification without changing the series;
 * the pipeline leaves prose about the paper's train out of a foreign train's report only.
 """
@@ -100,6 +103,57 @@ def test_svg_refuses_a_figure_whose_layout_is_not_fixed():
     with pytest.raises(ValueError, match="layout"):
         nbtools._save_format(fig, io.BytesIO(), "svg", "x", None)
     plt.close("all")
+
+
+def _synthesize_previous(x, k, block=64):
+    """:func:`torsionlab.forced.harmonic.synthesize` ("peak", 720° cycle) as it was (the reference)."""
+    from torsionlab.forced.harmonic import _cycle_grid, common_cycle
+    cyc = common_cycle(k)
+    N = _cycle_grid(k, cyc)
+    alpha = 2.0 * np.pi * cyc * np.arange(N) / N
+    E = np.exp(1j * np.outer(k, alpha))
+    out = np.empty((x.shape[0], x.shape[2]))
+    h = 2.0 * np.pi * cyc / N
+    for a in range(0, x.shape[0], block):
+        xb = x[a:a + block]
+        vals = np.matmul(E.real.T, xb.real) - np.matmul(E.imag.T, xb.imag)
+        av = np.abs(vals)
+        j = np.argmax(av, axis=1)
+        ca = alpha[j].copy()
+        for _ in range(4):
+            e = np.exp(1j * k[None, :, None] * ca[:, None, :])
+            d1 = np.real(1j * k[None, :, None] * xb * e).sum(axis=1)
+            d2 = np.real(-(k[None, :, None] ** 2) * xb * e).sum(axis=1)
+            step = np.where(d2 != 0, -d1 / np.where(d2 != 0, d2, 1.0), 0.0)
+            ca = ca + np.clip(step, -h, h)
+        e = np.exp(1j * k[None, :, None] * ca[:, None, :])
+        refined = np.abs(np.real(xb * e).sum(axis=1))
+        out[a:a + block] = np.maximum(refined, av.max(axis=1))
+    return out
+
+
+def test_peak_synthesis_equals_the_previous_code_to_the_bit():
+    from torsionlab import load_model
+    from torsionlab.excitation import load_engine
+    from torsionlab.forced import forced_response, speed_grid
+    from torsionlab.forced.harmonic import synthesize
+    pt = load_model(ROOT / "data" / "paper_powertrain.yaml")
+    eng = load_engine(ROOT / "data" / "engine_v12.yaml")
+    r = forced_response(pt.for_gear("6"), eng, speed_grid(600.0, 2200.0, 131), max_order=12.0)
+    rng = np.random.default_rng(7)
+    cases = [r.quantity(q)[0] for q in ("torque", "stress", "angle")]
+    cases.append(rng.normal(size=(37, r.orders.size, 5)) + 1j * rng.normal(size=(37, r.orders.size, 5)))
+    cases.append(np.asfortranarray(cases[0]))
+    for x in cases:
+        # the previous code on a C-ordered copy: equal to the bit (numpy's elementwise loops round
+        # the last bit by memory layout, so the new code makes each block C-ordered)
+        ref = _synthesize_previous(np.ascontiguousarray(x), r.orders)
+        assert np.array_equal(synthesize(x, r.orders, "peak"), ref)
+        assert np.array_equal(synthesize(x, r.orders, "peak", block=64), ref)
+        assert np.array_equal(synthesize(x, r.orders, "peak", block=5), ref)
+        # and the previous code on x as it is (the stress array is not C-ordered): to rounding
+        assert np.allclose(synthesize(x, r.orders, "peak"), _synthesize_previous(x, r.orders),
+                           rtol=1e-14, atol=0)
 
 
 def test_identify_series_reuses_a_known_result():

@@ -102,7 +102,7 @@ def common_cycle(orders, max_revolutions: int = 64) -> float | None:
     return float(c) if c <= max_revolutions else None
 
 
-def synthesize(x, orders, method: str = "peak", block: int = 64, cycle_rev: float | None = None) -> np.ndarray:
+def synthesize(x, orders, method: str = "peak", block: int = 8, cycle_rev: float | None = None) -> np.ndarray:
     """Combine order amplitudes into one value per speed and location.
 
     Parameters
@@ -139,24 +139,32 @@ def synthesize(x, orders, method: str = "peak", block: int = 64, cycle_rev: floa
     N = _cycle_grid(k, cyc)
     alpha = 2.0 * np.pi * cyc * np.arange(N) / N
     E = np.exp(1j * np.outer(k, alpha))  # (o, N)
+    # the cycle matrix's parts as contiguous (N, o) arrays: BLAS reads them directly (the
+    # transposed views of the complex E were copied in every product; the same values)
+    ErT, EiT = np.ascontiguousarray(E.real.T), np.ascontiguousarray(E.imag.T)
     out = np.empty((x.shape[0], x.shape[2]))
     h = 2.0 * np.pi * cyc / N
-    for a in range(0, x.shape[0], block):  # memory blocks over speeds
-        xb = x[a:a + block]                                   # (s, o, m)
-        vals = np.matmul(E.real.T, xb.real) - np.matmul(E.imag.T, xb.imag)  # Re(E^T x): (s, N, m), BLAS
+    ik = 1j * k[None, :, None]
+    k2 = -(k[None, :, None] ** 2)
+    for a in range(0, x.shape[0], block):  # memory blocks over speeds (the L2 cache)
+        # (s, o, m), C order: numpy's elementwise loops round the last bit by memory layout
+        # (SIMD or strided), so a contiguous block gives one result for every layout of x
+        xb = np.ascontiguousarray(x[a:a + block])
+        vals = np.matmul(ErT, xb.real) - np.matmul(EiT, xb.imag)  # Re(E^T x): (s, N, m), BLAS
         av = np.abs(vals)
         j = np.argmax(av, axis=1)                             # (s, m)
         a0 = alpha[j]
         ca = a0.copy()
+        ikx, k2x = ik * xb, k2 * xb                           # loop invariants of the Newton steps
         for _ in range(4):  # Newton on x'(α) = 0 (vectorised)
-            e = np.exp(1j * k[None, :, None] * ca[:, None, :])         # (s, o, m)
-            d1 = np.real(1j * k[None, :, None] * xb * e).sum(axis=1)
-            d2 = np.real(-(k[None, :, None] ** 2) * xb * e).sum(axis=1)
+            e = np.exp(ik * ca[:, None, :])                   # (s, o, m)
+            d1 = np.real(ikx * e).sum(axis=1)
+            d2 = np.real(k2x * e).sum(axis=1)
             step = np.where(d2 != 0, -d1 / np.where(d2 != 0, d2, 1.0), 0.0)
             ca = ca + np.clip(step, -h, h)
-        e = np.exp(1j * k[None, :, None] * ca[:, None, :])
+        e = np.exp(ik * ca[:, None, :])
         refined = np.abs(np.real(xb * e).sum(axis=1))
-        out[a:a + block] = np.maximum(refined, av.max(axis=1))
+        out[a:a + block] = np.maximum(refined, np.take_along_axis(av, j[:, None, :], axis=1)[:, 0])
     return out
 
 
