@@ -156,6 +156,25 @@ def test_peak_synthesis_equals_the_previous_code_to_the_bit():
                            rtol=1e-14, atol=0)
 
 
+def test_reused_html_exporter_gives_the_html_of_a_new_one():
+    import nbformat
+    from torsionlab.reporting import pipeline
+    from torsionlab.reporting.document import html_cell
+
+    def nb(i):
+        cells = [nbformat.v4.new_markdown_cell(f"# Title {i}\n\nSome $x_{i}$ maths and a list:\n\n* a\n* b"),
+                 html_cell(f"<table class='tl-table'><caption><span class='tl-tabnum'>Table</span>. t{i}"
+                           "</caption><tr><td>1</td></tr></table>"),
+                 nbformat.v4.new_code_cell("print(1)", metadata={"tags": ["remove-cell"]})]
+        return nbformat.v4.new_notebook(cells=cells)
+    pipeline._EXPORTER = None
+    for i in range(3):                     # the second and third export reuse the exporter
+        node = nb(i)
+        fresh = pipeline._postprocess_html(pipeline._exporter().from_notebook_node(node)[0], f"t{i}")
+        assert pipeline.export_html(node, f"t{i}") == fresh
+    assert pipeline._EXPORTER is not None
+
+
 def test_identify_series_reuses_a_known_result():
     from torsionlab.identification.pipeline import identify, identify_series
     # (the report reuses its T500 result; the two cheapest records of the series here)

@@ -623,9 +623,18 @@ CSP = "connect-src 'none'; frame-src 'none'; object-src 'none'; form-action 'non
 _CSP_META = f'<meta http-equiv="Content-Security-Policy" content="{CSP}">'
 
 
+#: The exporter of this process (:func:`_exporter`), made once: a new HTMLExporter compiles its
+#: Jinja templates again (0.1 s CPU a notebook, half the cost of an export); the exporter keeps
+#: no state between notebooks (the same HTML; ``tests/test_report_fastpaths.py``).
+_EXPORTER = None
+
+
 def export_html(nb, title: str) -> str:
     """HTML of a notebook node with code hidden, local MathJax and the A4 report CSS."""
-    body, _ = _exporter().from_notebook_node(nb)
+    global _EXPORTER
+    if _EXPORTER is None:
+        _EXPORTER = _exporter()
+    body, _ = _EXPORTER.from_notebook_node(nb)
     return _postprocess_html(body, title)
 
 
