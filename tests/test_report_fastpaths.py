@@ -175,6 +175,22 @@ def test_reused_html_exporter_gives_the_html_of_a_new_one():
     assert pipeline._EXPORTER is not None
 
 
+def test_png_at_the_fast_deflate_level_has_the_same_pixels():
+    import matplotlib.pyplot as plt
+    from PIL import Image
+    from torsionlab.reporting import nbtools
+    fig = _figure("constrained")
+    png, _ = nbtools._render_png(fig, 150)
+    img = Image.open(io.BytesIO(png))
+    assert img.info.get("dpi") and round(img.info["dpi"][0]) == 150 and "Software" not in img.info
+    pixels = np.asarray(img)
+    again = io.BytesIO()
+    Image.fromarray(pixels).save(again, format="png")          # PIL's default level 6
+    assert np.array_equal(np.asarray(Image.open(again)), pixels)
+    assert 0.8 < len(again.getvalue()) / len(png) < 1.0          # a little larger at level 2
+    plt.close("all")
+
+
 def test_identify_series_reuses_a_known_result():
     from torsionlab.identification.pipeline import identify, identify_series
     # (the report reuses its T500 result; the two cheapest records of the series here)

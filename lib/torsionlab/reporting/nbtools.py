@@ -67,6 +67,11 @@ def _render_once(fig, pad_inches: float = 0.1):
     return bbox
 
 
+#: zlib level of the figures' PNG (PIL's default is 6): level 2 encodes the report's figures in
+#: half the time (0.6 s CPU less in a gear report), the files are 6 % larger, the pixels the same.
+PNG_COMPRESS_LEVEL = 2
+
+
 def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
     """PNG bytes of ``fig`` at ``dpi`` cropped to its tight box, from ONE draw; and that box [in].
 
@@ -77,7 +82,8 @@ def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
     figure get the figure's face colour, as ``savefig`` pads them). The layout engine is then
     switched off, so a following ``savefig`` with the returned box (the SVG) keeps exactly these
     positions and renders once. The PNG is encoded as ``savefig`` encodes it
-    (:func:`matplotlib.image.imsave`, ``dpi`` in the file, no ``Software`` entry); it differs
+    (:func:`matplotlib.image.imsave`, ``dpi`` in the file, no ``Software`` entry) but with the
+    faster deflate level :data:`PNG_COMPRESS_LEVEL` (the same pixels); it differs
     from ``savefig(bbox_inches=box)`` only by the crop's alignment to whole pixels (the box's
     origin rounded to the pixel grid, at most half a pixel).
     """
@@ -107,7 +113,7 @@ def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
             out[sy0 - top:sy1 - top, sx0 - x0:sx1 - x0] = buf[sy0:sy1, sx0:sx1]
         png = io.BytesIO()
         mimage.imsave(png, out, format="png", origin="upper", dpi=dpi,
-                      metadata={"Software": None})
+                      metadata={"Software": None}, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     finally:
         fig.dpi = old_dpi
         if canvas is not old_canvas:
