@@ -191,6 +191,25 @@ def test_png_at_the_fast_deflate_level_has_the_same_pixels():
     plt.close("all")
 
 
+def test_forced_response_quantities_kept_read_only_and_equal_to_the_properties():
+    from torsionlab import load_model
+    from torsionlab.excitation import load_engine
+    from torsionlab.forced import forced_response, speed_grid
+    pt = load_model(ROOT / "data" / "paper_powertrain.yaml")
+    eng = load_engine(ROOT / "data" / "engine_v12.yaml")
+    r = forced_response(pt.for_gear("6"), eng, speed_grid(800.0, 2000.0, 17), max_order=6.0)
+    for name, prop, locs in [("stress", r.stress, r.stress_elements),
+                             ("torque", r.element_torque, r.element_names),
+                             ("angle", r.node_angle, r.node_names)]:
+        x, names, _ = r.quantity(name)
+        assert np.array_equal(x, prop) and names == locs
+        assert r.quantity(name)[0] is x and not x.flags.writeable     # computed once, kept
+        names.append("changed")                                      # the caller's own list
+        assert r.quantity(name)[1] == locs
+        with pytest.raises(ValueError):
+            x[0, 0, 0] = 0.0
+
+
 def test_identify_series_reuses_a_known_result():
     from torsionlab.identification.pipeline import identify, identify_series
     # (the report reuses its T500 result; the two cheapest records of the series here)

@@ -275,18 +275,31 @@ class ForcedResponse:
 
     def quantity(self, name: str):
         """``(values (n_s, n_o, n_loc), location names, unit column)`` of ``stress``,
-        ``torque``, ``angle`` or ``force`` (meshes only)."""
-        if name == "stress":
-            return self.stress, self.stress_elements, "stress_Pa"
-        if name == "torque":
-            return self.element_torque, self.element_names, "torque_Nm"
-        if name == "angle":
-            return self.node_angle, self.node_names, "angle_rad"
-        if name == "force":
-            m = self.is_mesh
-            return self.element_load[..., m], [n for n, x in zip(self.element_names, m) if x], "force_N"
-        raise DataError("unknown quantity; use stress, torque, angle or force", field="quantity",
-                        value=name)
+        ``torque``, ``angle`` or ``force`` (meshes only).
+
+        The values are computed once per response and kept (read-only: a caller that needs to
+        change them takes a copy); the maxima, tables and plots of a response ask for the same
+        quantity many times."""
+        key = ("quantity", name)
+        hit = self._cache.get(key)
+        if hit is None:
+            if name == "stress":
+                x, locs, unit = self.stress, self.stress_elements, "stress_Pa"
+            elif name == "torque":
+                x, locs, unit = self.element_torque, self.element_names, "torque_Nm"
+            elif name == "angle":
+                x, locs, unit = self.node_angle, self.node_names, "angle_rad"
+            elif name == "force":
+                m = self.is_mesh
+                x, locs, unit = (self.element_load[..., m],
+                                 [n for n, x in zip(self.element_names, m) if x], "force_N")
+            else:
+                raise DataError("unknown quantity; use stress, torque, angle or force",
+                                field="quantity", value=name)
+            x.setflags(write=False)
+            hit = self._cache[key] = (x, tuple(locs), unit)
+        x, locs, unit = hit
+        return x, list(locs), unit
 
     # ------------------------------------------------------------- synthesis
     def synthesize(self, name: str = "stress", method: str = "peak") -> np.ndarray:
