@@ -210,6 +210,31 @@ def test_forced_response_quantities_kept_read_only_and_equal_to_the_properties()
             x[0, 0, 0] = 0.0
 
 
+def test_catalogue_ranking_without_barred_ranges_is_the_same_table():
+    """Notebook 60 ranks the catalogue with ``barred=False``: the ranking does not use the barred
+    ranges, so the table and every component row are those of the full assessment."""
+    import pandas as pd
+    from torsionlab import load_model
+    from torsionlab.assessment.selection import load_catalogue, rank_catalogue, selection_settings
+    from torsionlab.excitation import load_engine
+    pt = load_model(ROOT / "data" / "paper_powertrain.yaml")
+    eng = load_engine(ROOT / "data" / "engine_v12.yaml")
+    sel = selection_settings(pt)
+    cat = load_catalogue(sel["catalogue"])
+    small = {**cat, "sizes": cat["sizes"][:2]}
+    kw = dict(engine=eng, gears=["6"], load_cases=["full", "idle"], n_speeds=60,
+              exclude=sel["engine_side"], verdict_gears=["6"])
+    full, res_full = rank_catalogue(pt, small, **kw)
+    fast, res_fast = rank_catalogue(pt, small, barred=False, **kw)
+    pd.testing.assert_frame_equal(fast, full)
+    assert any(r.barred_speed_ranges_rpm.get("6") for r in res_full.values())   # there are some
+    for name, r in res_fast.items():
+        pd.testing.assert_frame_equal(r.components, res_full[name].components)
+        assert r.damage == res_full[name].damage and r.verdict == res_full[name].verdict
+        assert r.barred_speed_ranges_rpm == {} and r.barred_details == {} and not r.barred_computed
+        assert "barred speed ranges not computed" in r.summary_line()
+
+
 def test_identify_series_reuses_a_known_result():
     from torsionlab.identification.pipeline import identify, identify_series
     # (the report reuses its T500 result; the two cheapest records of the series here)

@@ -536,6 +536,8 @@ class AssessmentResult:
     orders : ndarray
     limits_source : str
     notes : list of str
+    barred_computed : bool
+        Whether the barred speed ranges were computed (``assess(barred=False)``: not).
     """
 
     verdict: str
@@ -549,6 +551,7 @@ class AssessmentResult:
     synthesis: str
     notes: list = field(default_factory=list)
     damage_detail: pd.DataFrame | None = None
+    barred_computed: bool = True
 
     def governing(self, by=("gear", "load_case")) -> pd.DataFrame:
         """The governing row (smallest margin among rows that count) per ``by`` group."""
@@ -571,7 +574,8 @@ class AssessmentResult:
                 f"({w['kind']}, {w['quantity']}) "
                 + (f"in gear {w['gear']} {w['load_case']}" if w['gear'] else f"under {w['load_case']}")
                 + f", margin {w['margin']:.3g} at {w['speed_rpm']:.0f} r/min order {w['order']:g}; "
-                f"{barred} barred speed range(s)")
+                + (f"{barred} barred speed range(s)" if self.barred_computed
+                   else "barred speed ranges not computed"))
 
     def to_json(self) -> dict:
         """JSON-ready dict (DESIGN.md keys; no NaN/Infinity: undefined values are ``None``)."""
@@ -604,7 +608,8 @@ class AssessmentResult:
 def assess(powertrain, gears=None, load_cases=None, limits=None, engine=None, n_speeds: int = 1000,
            speed_range_rpm=None, orders=None, refine: bool = True, coupling_stiffness=None,
            coupling_kappa=None, synthesis=None, damage: bool = True, method: str = "auto",
-           powertrain_override=None, kernel: bool = True, workers=None) -> AssessmentResult:
+           powertrain_override=None, kernel: bool = True, workers=None,
+           barred: bool = True) -> AssessmentResult:
     """Assess a power train against its permissible values (issue 10, contract 5).
 
     Parameters
@@ -642,6 +647,11 @@ def assess(powertrain, gears=None, load_cases=None, limits=None, engine=None, n_
         Threads over the gears (default 1; 2 pays on an idle 2-core machine, on a loaded one
         the threads contend for the interpreter). The gears are independent, so the result does
         not depend on it.
+    barred : bool
+        Find the barred speed ranges (their boundaries solved, their components and transient
+        margins). ``False``: not computed (``barred_speed_ranges_rpm`` and ``barred_details`` are
+        empty, a note says so); every other result is the same (a catalogue ranking needs
+        only the margins and the damage).
 
     Returns
     -------
@@ -672,7 +682,7 @@ def assess(powertrain, gears=None, load_cases=None, limits=None, engine=None, n_
         ker = GearKernel(ev, checks, synthesis) if kernel else None
         intervals, dets = [], []
         per_case = _gear_cases(ev, ker, checks, cases, grid, synthesis, refine, lim.refinement, eng)
-        bar = [c for c, ch in enumerate(checks) if ch.barring and ch.counts]
+        bar = [c for c, ch in enumerate(checks) if ch.barring and ch.counts] if barred else []
         brackets, pending = [], []
         for ci, (case, (s, v, l, u, og, evalf)) in enumerate(zip(cases, per_case)):
             for c, ch in enumerate(checks):
@@ -725,7 +735,7 @@ def assess(powertrain, gears=None, load_cases=None, limits=None, engine=None, n_
                 if (u[c, a:b + 1] > 1.0).any():
                     dets.append((fa, fb, checks[c].name, checks[c].quantity, case.name))
         merged = _merge([list(x) for x in intervals])
-        det = _barred_details(merged, dets, ev, checks, synthesis, cases, ker)
+        det = _barred_details(merged, dets, ev, checks, synthesis, cases, ker) if barred else []
         return gid, rows, merged, det, (ev, checks, ker)
 
     nw = _workers(workers, len(gears))
@@ -738,11 +748,12 @@ def assess(powertrain, gears=None, load_cases=None, limits=None, engine=None, n_
                 results = list(pool.map(_gear, gears))
         else:
             results = [_gear(g) for g in gears]
-    rows, barred, details, notes, evaluators = [], {}, {}, [], {}
+    rows, bars, details, notes, evaluators = [], {}, {}, [], {}
     for gid, r, merged, det, evs in results:
         rows += r
-        barred[gid] = merged
-        details[gid] = det
+        if barred:
+            bars[gid] = merged
+            details[gid] = det
         evaluators[gid] = evs
     df = pd.DataFrame(rows, columns=COLUMNS)
     counted = df[df["counts_in_verdict"]]
@@ -757,7 +768,10 @@ def assess(powertrain, gears=None, load_cases=None, limits=None, engine=None, n_
         notes.append("no duty cycle in the limits file: damage not computed")
     notes.append(f"vibratory values synthesised over orders by '{synthesis}'"
                  + (" (sum of amplitudes, an upper bound of the phase-correct peak)" if synthesis == "sum" else ""))
-    return AssessmentResult(verdict, df, barred, details, dmg, (lo, hi), k, lim.source, synthesis, notes, ddet)
+    if not barred:
+        notes.append("barred speed ranges not computed (barred=False)")
+    return AssessmentResult(verdict, df, bars, details, dmg, (lo, hi), k, lim.source, synthesis, notes, ddet,
+                            barred_computed=bool(barred))
 
 
 def _workers(workers, n_gears) -> int:

@@ -164,7 +164,7 @@ def selection_settings(powertrain, limits=None) -> dict:
 
 def rank_catalogue(powertrain, catalogue, limits=None, engine=None, gears=None, load_cases=None,
                    n_speeds: int = 400, include_model: bool = True, exclude=(), verdict_gears=None,
-                   **kw) -> tuple:
+                   barred: bool = True, **kw) -> tuple:
     """Assess every catalogue size; rank by worst margin (descending), then by the largest damage.
 
     ``exclude``: component names (e.g. the engine side: crank sections, free end, damper, which the
@@ -172,6 +172,8 @@ def rank_catalogue(powertrain, catalogue, limits=None, engine=None, gears=None, 
     with its governing component, so the ranking can also show what the coupling itself decides.
     ``verdict_gears``: the gears whose checks decide ``verdict_selection`` (default: the gears
     assessed, ``gears``; the paper's selection is judged on gears 4–6).
+    ``barred``: find each candidate's barred speed ranges (:func:`~.core.assess`); the ranking
+    does not use them (``False``: the same table, the candidates' results without them).
 
     Returns
     -------
@@ -196,7 +198,8 @@ def rank_catalogue(powertrain, catalogue, limits=None, engine=None, gears=None, 
     vg = None if verdict_gears is None else [str(g) for g in verdict_gears]
     rows, results = [], {}
     for name, pt_c, lim_c, k, kap, tkn in cands:
-        r = assess(pt_c, gears=gears, load_cases=load_cases, limits=lim_c, engine=eng, n_speeds=n_speeds, **kw)
+        r = assess(pt_c, gears=gears, load_cases=load_cases, limits=lim_c, engine=eng, n_speeds=n_speeds,
+                   barred=barred, **kw)
         results[name] = r
         df = r.components[r.components["counts_in_verdict"]]
         m = df["margin"].astype(float).fillna(np.inf)
