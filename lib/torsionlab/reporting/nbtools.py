@@ -67,6 +67,11 @@ def _render_once(fig, pad_inches: float = 0.1):
     return bbox
 
 
+#: zlib level of the figures' PNG (PIL's default is 6): level 2 encodes the report's figures in
+#: half the time (0.6 s CPU less in a gear report), the files are 6 % larger, the pixels the same.
+PNG_COMPRESS_LEVEL = 2
+
+
 def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
     """PNG bytes of ``fig`` at ``dpi`` cropped to its tight box, from ONE draw; and that box [in].
 
@@ -77,7 +82,8 @@ def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
     figure get the figure's face colour, as ``savefig`` pads them). The layout engine is then
     switched off, so a following ``savefig`` with the returned box (the SVG) keeps exactly these
     positions and renders once. The PNG is encoded as ``savefig`` encodes it
-    (:func:`matplotlib.image.imsave`, ``dpi`` in the file, no ``Software`` entry); it differs
+    (:func:`matplotlib.image.imsave`, ``dpi`` in the file, no ``Software`` entry) but with the
+    faster deflate level :data:`PNG_COMPRESS_LEVEL` (the same pixels); it differs
     from ``savefig(bbox_inches=box)`` only by the crop's alignment to whole pixels (the box's
     origin rounded to the pixel grid, at most half a pixel).
     """
@@ -107,7 +113,7 @@ def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
             out[sy0 - top:sy1 - top, sx0 - x0:sx1 - x0] = buf[sy0:sy1, sx0:sx1]
         png = io.BytesIO()
         mimage.imsave(png, out, format="png", origin="upper", dpi=dpi,
-                      metadata={"Software": None})
+                      metadata={"Software": None}, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     finally:
         fig.dpi = old_dpi
         if canvas is not old_canvas:
@@ -135,13 +141,32 @@ def _save_format(fig, target, ext: str, name: str, bbox, dpi: int = 150):
 
     Fixed metadata and (SVG) a fixed hash salt for the clip-path/glyph ids keep the output
     byte-reproducible between builds.
+
+    The figure is saved without a layout engine: the layout has run (:func:`_render_png` or
+    :func:`_render_once` fixed the positions and left only matplotlib's place-holder engine),
+    and with any engine set, even that place-holder, ``savefig`` first draws the whole figure
+    once more without output ("to make sure constrained layout works") before the draw that
+    writes the file: half the cost of an SVG. The file is the same byte for byte
+    (``tests/test_report_figures.py``).
     """
     import matplotlib
     meta = {"Date": None} if ext == "svg" else {"Software": None}
-    with matplotlib.rc_context({"svg.hashsalt": f"torsionlab:{name}"}):
-        kw = {"dpi": dpi} if ext == "png" else {}  # SVG: vector, the figure's own dpi (as before)
-        fig.savefig(target, format=ext, bbox_inches=bbox, metadata=meta, **kw)
+    engine = fig.get_layout_engine()
+    if engine is not None and not isinstance(engine, _placeholder_engine()):
+        raise ValueError("the figure's layout has not been fixed (_render_png/_render_once first)")
+    fig._layout_engine = None   # no engine: savefig's dry draw is skipped (restored below)
+    try:
+        with matplotlib.rc_context({"svg.hashsalt": f"torsionlab:{name}"}):
+            kw = {"dpi": dpi} if ext == "png" else {}  # SVG: vector, the figure's own dpi (as before)
+            fig.savefig(target, format=ext, bbox_inches=bbox, metadata=meta, **kw)
+    finally:
+        fig._layout_engine = engine
     return target
+
+
+def _placeholder_engine():
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+    return PlaceHolderLayoutEngine
 
 
 def save_table(df, name: str, index: bool = False) -> Path | None:
