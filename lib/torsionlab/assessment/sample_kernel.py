@@ -48,7 +48,7 @@ import numpy as np
 from ..components.coupling import coupling_stiffness as _kc
 from . import methods
 
-__all__ = ["SampleKernel", "STORE_BYTES", "BLOCK_ITEMS", "CHUNK_CASES"]
+__all__ = ["SampleKernel", "STORE_BYTES", "BLOCK_ITEMS", "CHUNK_CASES", "KERNELS", "numba_available"]
 
 #: Largest store of base products per kernel [bytes]; a fuller store is dropped and rebuilt.
 STORE_BYTES = 256 * 2 ** 20
@@ -64,8 +64,71 @@ CHUNK_CASES = 32
 
 def _util(v, l):
     """Utilisation ``|v|/l`` (``l > 0``), else inf where ``v ≠ 0`` (= ``core._util``)."""
+    if np.all(l > 0):                   # the common case: the same values, fewer temporaries
+        return np.abs(v) / l
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(l > 0, np.abs(v) / np.where(l > 0, l, 1.0), np.where(np.abs(v) > 0, np.inf, 0.0))
+
+
+#: Kernels of the Gram stage: "numpy" (the reference) and "numba" (optional, ``pip install -e '.[fast]'``).
+KERNELS = ("numpy", "numba")
+_NUMBA = {}
+
+
+def numba_available() -> bool:
+    """Whether the optional numba kernel can be used (numba importable)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _gram_numba():
+    """The compiled Gram stage (built on first use; numba's on-disk cache across processes):
+    per item ``i`` (store point ``p[i]``) and order ``o`` the coefficients ``|F|², −2|F|² Re β,
+    2|F|² Im β, |F|²|β|²`` on the stored rows give ``|T|²`` of every Gram column (the same
+    expressions as the numpy stage's ``coef`` and product); the first ``nsq`` columns are summed
+    over the orders as amplitudes ``√max(|T|², 0)`` (NaN kept), the others (the power elements'
+    squared deflections) are returned per order as ``max(|T|², 0)``, and the columns ``cvc`` also
+    per order as amplitudes. Sums run over the orders in order (as numpy's sum over that axis)."""
+    fn = _NUMBA.get("gram")
+    if fn is not None:
+        return fn
+    import numba
+
+    @numba.njit(cache=True, nogil=True)
+    def gram_stage(gram, p, F2, beta, nsq, cvc, sm, xp, av):
+        n, O = F2.shape
+        ncol = gram.shape[3]
+        npw = ncol - nsq
+        ncv = cvc.shape[0]
+        amp = np.empty(ncol)
+        for i in range(n):
+            g = gram[p[i]]
+            for c in range(nsq):
+                sm[i, c] = 0.0
+            for o in range(O):
+                f2 = F2[i, o]
+                br = beta[i, o].real
+                bi = beta[i, o].imag
+                c0 = f2
+                c1 = f2 * (-2.0 * br)
+                c2 = f2 * (2.0 * bi)
+                c3 = f2 * (br * br + bi * bi)
+                for c in range(ncol):
+                    v = c0 * g[o, 0, c] + c1 * g[o, 1, c] + c2 * g[o, 2, c] + c3 * g[o, 3, c]
+                    amp[c] = 0.0 if v < 0.0 else v
+                for c in range(nsq):
+                    a = np.sqrt(amp[c])
+                    sm[i, c] += a
+                for q in range(npw):
+                    xp[q, i, o] = amp[nsq + q]
+                for q in range(ncv):
+                    av[q, i, o] = np.sqrt(amp[cvc[q]])
+
+    _NUMBA["gram"] = gram_stage
+    return gram_stage
 
 
 def _seg_max(u, starts):
@@ -92,11 +155,20 @@ class SampleKernel:
         ``tolerance``, ``candidate_fraction``, ``max_iterations`` (the limits file's).
     store_bytes : int
         Bound of the store of base products [bytes].
+    accel : str
+        Kernel of the Gram stage: ``"numpy"`` (default, the reference) or ``"numba"`` (the same
+        expressions compiled into one loop per item; equal to the numpy stage to rounding and
+        with the same refinement decisions, tested; needs the ``fast`` extra).
     """
 
-    def __init__(self, kernel, grid, refinement, store_bytes: int = STORE_BYTES):
+    def __init__(self, kernel, grid, refinement, store_bytes: int = STORE_BYTES, accel: str = "numpy"):
         if not self.supports(kernel):
             raise ValueError("SampleKernel needs the kernel's fast path (coupling basis, cylinder spectra)")
+        if accel not in KERNELS:
+            raise ValueError(f"accel must be one of {KERNELS}, not {accel!r}")
+        if accel == "numba" and not numba_available():
+            raise ImportError("accel='numba' needs numba: pip install -e '.[fast]'")
+        self.accel = accel
         self.ker = k = kernel
         self.grid = np.asarray(grid, float)
         self.tol = float(refinement["tolerance"])
@@ -437,18 +509,20 @@ class SampleKernel:
         k = self.ker
         A = self.arr
         n, O, ne = p.size, self.O, self.ne
-        # items sorted by (number of items at their stored speed, speed): the items of a speed are
-        # contiguous, the speeds with equal counts too (one product for several speeds)
-        o1 = np.argsort(p, kind="stable")
-        ps = p[o1]
-        starts = np.flatnonzero(np.r_[True, ps[1:] != ps[:-1]])
-        cnt = np.diff(np.r_[starts, n])
-        po = np.argsort(cnt, kind="stable")                                   # speeds by count
-        cs = cnt[po]
-        first = np.r_[0, np.cumsum(cs)[:-1]]
-        order = o1[np.repeat(starts[po] - first, cs) + np.arange(n)]
-        p, c = p[order], c[order]
-        up = p[first]                                                         # the stored speeds
+        jit = self.accel == "numba"
+        if not jit:
+            # items sorted by (number of items at their stored speed, speed): the items of a speed
+            # are contiguous, the speeds with equal counts too (one product for several speeds)
+            o1 = np.argsort(p, kind="stable")
+            ps = p[o1]
+            starts = np.flatnonzero(np.r_[True, ps[1:] != ps[:-1]])
+            cnt = np.diff(np.r_[starts, n])
+            po = np.argsort(cnt, kind="stable")                               # speeds by count
+            cs = cnt[po]
+            first = np.r_[0, np.cumsum(cs)[:-1]]
+            order = o1[np.repeat(starts[po] - first, cs) + np.arange(n)]
+            p, c = p[order], c[order]
+            up = p[first]                                                     # the stored speeds
         li = lpos[c]
         kov = tab["kap"][c]
         kap = np.where(np.isnan(kov), self._lg("K", li, p), kov)                    # (n,)
@@ -463,17 +537,52 @@ class SampleKernel:
         beta = D * A["Ac"][p]
         beta /= den                                                           # α = F β
         F2 = self._lg("F2", li, p)
+        Tsyn = np.zeros((n, ne))                                              # unread elements: 0
+        gel, nsq, nge = self._gel, self._nsq, len(self._gel)
+        pw_cols = [nsq + q for q in range(len(k.power_e))]
+        cv_cols = [None if k.pos[e] == self.cpos else gel.index(k.pos[e]) for (_, e, _, _, _) in self.cvib]
+        gram = A["gram"]
+        if jit:
+            cvc = np.array([col for col in cv_cols if col is not None], dtype=np.int64)
+            sm = np.empty((n, nsq))
+            xp = np.empty((len(pw_cols), n, O))
+            av = np.empty((cvc.size, n, O))
+            _gram_numba()(gram, p.astype(np.int64, copy=False), F2, beta, nsq, cvc, sm, xp, av)
+            Tsyn[:, gel] = sm[:, :nge]
+            ang = sm[:, nge:]
+            xpow2 = list(xp)
+            it = iter(av)
+            av_cvib = [None if col is None else next(it) for col in cv_cols]
+        else:
+            ang, xpow2, av_cvib = self._gram_numpy(p, up, cs, first, F2, beta, Tsyn, pw_cols, cv_cols)
+        if self.cpos is not None:
+            # the coupling's own torque |X_c k_c(1 + iκ)|, X_c = F A_c/(1 + Δ g_c)
+            Tc = self._lg("FAkc", li, p) * (np.abs(sc) * abs(k.arm[self.cpos]))[:, None]
+            Tc /= np.abs(den)                                                 # (n, O)
+            Tsyn[:, self.cpos] = Tc.sum(axis=1)
+        av_cvib = [Tc if v is None else v for v in av_cvib]
+        u = self._checks(n, p, li, Tsyn, av_cvib, xpow2, w, kcs, kc1, kap, ang)
+        if jit:
+            return u
+        out = np.empty_like(u)
+        out[order] = u
+        return out
+
+    def _gram_numpy(self, p, up, cs, first, F2, beta, Tsyn, pw_cols, cv_cols):
+        """The Gram stage in numpy (the reference): items sorted by stored speed (``up``: the
+        speeds, ``cs`` their item counts, ``first`` their first item), one matrix product per
+        stored speed and order for all its items; fills ``Tsyn``'s Gram elements and returns the
+        angles, the power elements' squared deflections and the vibratory-torque amplitudes."""
+        A = self.arr
+        n, O = p.size, self.O
         coef = np.empty((n, O, 4))
         np.multiply(F2, -2.0 * beta.real, out=coef[..., 1])
         np.multiply(F2, 2.0 * beta.imag, out=coef[..., 2])
         coef[..., 0] = F2
         np.multiply(F2, beta.real ** 2 + beta.imag ** 2, out=coef[..., 3])
-        Tsyn = np.zeros((n, ne))                                              # unread elements: 0
         ang = np.empty((n, self.n_angle))
         gel, nsq, nge = self._gel, self._nsq, len(self._gel)
-        pw_cols = [nsq + q for q in range(len(k.power_e))]
         xpow2 = [np.empty((n, O)) for _ in pw_cols]
-        cv_cols = [None if k.pos[e] == self.cpos else gel.index(k.pos[e]) for (_, e, _, _, _) in self.cvib]
         av_cvib = [None if col is None else np.empty((n, O)) for col in cv_cols]
         gram = A["gram"]
         bounds = np.flatnonzero(np.r_[True, cs[1:] != cs[:-1], True])         # runs of equal counts
@@ -483,7 +592,8 @@ class SampleKernel:
             for a in range(g0, g1, step):
                 G = min(step, g1 - a)
                 r0, r1 = first[a], first[a] + G * m                           # its items
-                cf = np.ascontiguousarray(coef[r0:r1].reshape(G, m, O, 4).transpose(0, 2, 1, 3))
+                # (G, O, m, 4) view: the inner (m, 4) matrices have a row stride (no copy needed)
+                cf = coef[r0:r1].reshape(G, m, O, 4).transpose(0, 2, 1, 3)
                 out = np.matmul(cf, gram[up[a:a + G]])                        # (G, O, m, ncol)
                 for q, col in enumerate(pw_cols):
                     xpow2[q][r0:r1] = np.maximum(out[..., col], 0.0).transpose(0, 2, 1).reshape(-1, O)
@@ -500,15 +610,7 @@ class SampleKernel:
                 for q, col in enumerate(cv_cols):
                     if col is not None:
                         av_cvib[q][r0:r1] = amp[..., col].transpose(0, 2, 1).reshape(-1, O)
-        if self.cpos is not None:
-            # the coupling's own torque |X_c k_c(1 + iκ)|, X_c = F A_c/(1 + Δ g_c)
-            Tc = self._lg("FAkc", li, p) * (np.abs(sc) * abs(k.arm[self.cpos]))[:, None]
-            Tc /= np.abs(den)                                                 # (n, O)
-            Tsyn[:, self.cpos] = Tc.sum(axis=1)
-        av_cvib = [Tc if v is None else v for v in av_cvib]
-        u = np.empty((n, self.nchk))
-        u[order] = self._checks(n, p, li, Tsyn, av_cvib, xpow2, w, kcs, kc1, kap, ang)
-        return u
+        return ang, xpow2, av_cvib
 
     def _items(self, p, c, lpos, tab):
         """:meth:`utilisations` of items at store points ``p`` of cases ``c`` (n_checks, n)."""
