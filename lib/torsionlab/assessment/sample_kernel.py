@@ -245,7 +245,7 @@ class SampleKernel:
 
     def _point_bytes(self, throws) -> int:
         O, ne, nq = self.O, self.ne, self.nq
-        per = O * 32 * (ne + nq - 1) + O * (32 + 8 * (2 + len(self.cvib) + len(self.ker.k_power)))
+        per = O * 32 * (ne + nq - 1) + O * (32 + 8 * (3 + len(self.cvib) + len(self.ker.k_power)))
         if self.full:
             per += O * (2 * ne + 2 * nq) * 16
         per += len(throws) * O * (ne + nq) * 16
@@ -288,13 +288,16 @@ class SampleKernel:
         out["gram"] = np.stack([a.real ** 2 + a.imag ** 2, q.real, q.imag, b.real ** 2 + b.imag ** 2], axis=2)
         for q, (chk, e, TKW, fref, ex) in enumerate(self.cvib):
             out[("cvlim", q)] = methods.coupling_permissible_vibratory_torque(TKW, w / (2 * np.pi), fref, ex)
+        # the power checks' 0.5 ω Im z (the coupling's: 0.5 ω, its Im z is per sample)
+        out["hw"] = 0.5 * w
         for q, pe in enumerate(k.power_e):
             if pe == k.cpos:
                 continue
             if k._zlin:
-                out[("zi", q)] = k._z0[pe].imag + w * k._zc[pe]
+                zi = k._z0[pe].imag + w * k._zc[pe]
             else:
-                out[("zi", q)] = k._z(pr["w"])[..., pe].imag.T
+                zi = k._z(pr["w"])[..., pe].imag.T
+            out[("hwz", q)] = out["hw"] * zi
         return out
 
     def _angle_cols(self, X):
@@ -430,13 +433,14 @@ class SampleKernel:
                 "kap": np.array([np.nan if c.kappa is None else float(c.kappa) for c in cases], float),
                 "load": np.array([float(c.load) for c in cases])}
 
-    def utilisations(self, x, cidx, tab):
+    def utilisations(self, x, cidx, tab, out=None):
         """Utilisation of every check (N, n_checks) of items: speed ``x[i]`` of case ``cidx[i]``
-        (columns in the internal order: check ``_perm[j]`` in column ``j``)."""
+        (columns in the internal order: check ``_perm[j]`` in column ``j``; into ``out`` if given)."""
         x = np.asarray(x, float)
         cidx = np.asarray(cidx, int)
         N = x.size
-        out = np.empty((N, self.nchk))
+        if out is None:
+            out = np.empty((N, self.nchk))
         if N == 0:
             return out
         gram = tab["gram"][cidx]
@@ -457,7 +461,7 @@ class SampleKernel:
             return np.take(v[0], p, axis=0)
         return np.take(v.reshape((-1,) + v.shape[2:]), li * v.shape[1] + p, axis=0)
 
-    def _checks(self, n, p, li, Tsyn, av_cvib, xpow2, w, kcs, kc1, kap, ang):
+    def _checks(self, n, p, li, Tsyn, av_cvib, xpow2, kcs, kc1, kap, ang):
         """Utilisations ``(n, n_checks)`` of every check from the items' synthesised element
         torques ``Tsyn`` (n, ne), per-order coupling amplitudes ``av_cvib``, squared power-element
         deflections ``xpow2`` and synthesised angles ``ang`` (the checks of GearKernel._items)."""
@@ -493,8 +497,12 @@ class SampleKernel:
             u[:, self._col[chk]] = _util(av[rows, j], lim[rows, j])
         for q, chk in enumerate(k.k_power):
             pe = k.power_e[q]
-            zi = kcs[:, None] * kc1 * kap[:, None] if pe == self.cpos else A[("zi", q)][p]
-            u[:, self._col[chk]] = _util((0.5 * w * zi * xpow2[q]).sum(axis=1), k.power_L[q])
+            if pe == self.cpos:
+                hwz = A["hw"][p] * (kcs[:, None] * kc1 * kap[:, None])
+            else:
+                hwz = A[("hwz", q)][p]                                        # 0.5 ω Im z, stored
+            hwz *= xpow2[q]
+            u[:, self._col[chk]] = _util(hwz.sum(axis=1), k.power_L[q])
         if k.k_angle:
             a, b = self._span["angle"]
             u[:, a:b] = _util(ang, k.angle_L)
@@ -527,7 +535,6 @@ class SampleKernel:
         kov = tab["kap"][c]
         kap = np.where(np.isnan(kov), self._lg("K", li, p), kov)                    # (n,)
         kcs = tab["k_cs"][c]
-        w = A["w"][p]
         kc1 = A["kc1"][p]
         sc = kcs * (1.0 + 1j * kap)                                           # k_c(ω)(1 + iκ) = sc k_c1(ω)
         D = sc[:, None] * kc1
@@ -561,7 +568,7 @@ class SampleKernel:
             Tc /= np.abs(den)                                                 # (n, O)
             Tsyn[:, self.cpos] = Tc.sum(axis=1)
         av_cvib = [Tc if v is None else v for v in av_cvib]
-        u = self._checks(n, p, li, Tsyn, av_cvib, xpow2, w, kcs, kc1, kap, ang)
+        u = self._checks(n, p, li, Tsyn, av_cvib, xpow2, kcs, kc1, kap, ang)
         if jit:
             return u
         out = np.empty_like(u)
@@ -685,7 +692,7 @@ class SampleKernel:
             ang = np.abs(xa).sum(axis=1) if sum_syn else k._synth(np.transpose(xa, (1, 0, 2)))
         else:
             ang = None
-        return self._checks(n, p, li, Tsyn, list(aC) if cv else [], xpow2, w, kcs, kc1, kap, ang)
+        return self._checks(n, p, li, Tsyn, list(aC) if cv else [], xpow2, kcs, kc1, kap, ang)
 
     # ------------------------------------------------------------------ refinement
     def maxima(self, cases, chunk: int = CHUNK_CASES):
@@ -729,7 +736,7 @@ class SampleKernel:
         first = np.arange(C) * S0
         left[first] = -1
         right[first + S0 - 1] = -1
-        U[:n] = u0 = self.utilisations(s[:n], cid[:n], tab)
+        u0 = self.utilisations(s[:n], cid[:n], tab, out=U[:n])
         umax, res = _seg_max(u0, first)                                      # (C, nchk) each
         del u0
         npts = np.full(C, S0)
@@ -749,14 +756,14 @@ class SampleKernel:
             prev, ok_prev = umax.copy(), ok
             t = test[active[cid[test]]]
             t = t[(left[t] >= 0) & (right[t] >= 0)]
-            ct = cid[t]
-            ut = U[t]
             thr = np.where(ok, self.frac * umax, np.nan)                      # no candidate where not ok
+            # a candidate: u >= left, u >= right and u >= thr in some check, i.e. u >= their
+            # maximum (a NaN among them, as the NaN threshold, fails both forms)
+            bar = U[left[t]]
+            np.maximum(bar, U[right[t]], out=bar)
+            np.maximum(bar, thr[cid[t]], out=bar)
             with np.errstate(invalid="ignore"):
-                m = ut >= U[left[t]]
-                m &= ut >= U[right[t]]
-                m &= ut >= thr[ct]
-            m = m.any(axis=1)
+                m = (U[t] >= bar).any(axis=1)
             cand = t[m]
             # the two midpoints of each candidate (an interval by its left end), rounded to 1e-9
             mk = np.zeros(n, bool)
@@ -767,8 +774,11 @@ class SampleKernel:
             x = np.round(0.5 * (s[ga] + s[gb]), 9)
             keep = (x != s[ga]) & (x != s[gb])                                 # not already a speed
             ga, gb, x = ga[keep], gb[keep], x[keep]
+            nc = cid[ga]
+            o = np.argsort(nc, kind="stable")                                 # new points by case
+            ga, gb, x, nc = ga[o], gb[o], x[o], nc[o]
             has = np.zeros(C, bool)
-            has[cid[ga]] = True
+            has[nc] = True
             active &= has
             if not active.any():
                 break
@@ -781,18 +791,14 @@ class SampleKernel:
                 U2[:n] = U[:n]
                 U = U2
             new = np.arange(n, n + M)
-            nc = cid[ga]
             s[new], cid[new], left[new], right[new] = x, nc, ga, gb
             right[ga] = new
             left[gb] = new
-            un = self.utilisations(x, nc, tab)
-            U[new] = un
+            un = self.utilisations(x, nc, tab, out=U[n:n + M])
             n += M
-            o = np.argsort(nc, kind="stable")
-            nco = nc[o]
-            st = np.flatnonzero(np.r_[True, nco[1:] != nco[:-1]])
-            cs = nco[st]
-            m1, m2 = _seg_max(un[o], st)
+            st = np.flatnonzero(np.r_[True, nc[1:] != nc[:-1]])
+            cs = nc[st]
+            m1, m2 = _seg_max(un, st)
             umax[cs] = np.maximum(umax[cs], m1)
             res[cs] = np.maximum(res[cs], m2)
             npts += np.bincount(nc, minlength=C)
