@@ -19,7 +19,10 @@ worker set-up included), with the workers' CPU time and peak resident memory
 long run must not grow). Target (issue 16): >= 200 samples/s per core (<= 5 ms CPU per sample)
 where only coupling parameters vary. The load average is printed with every figure.
 
-Usage: ``python benchmarks/bench_study.py [--samples N] [--batch B] [--case ...]``; ``--samples``
+The coupling-only case runs on both kernels of the sample kernel's Gram stage where numba is
+installed (``--kernel``): ``numpy`` (the reference) and ``numba`` (the optional ``fast`` extra).
+
+Usage: ``python benchmarks/bench_study.py [--samples N] [--batch B] [--case ...] [--kernel ...]``; ``--samples``
 sets the coupling-only and pooled sample counts (default 1000; the issue's figure is
 ``--samples 10000``); the reference, scatter and inertia cases scale with it (1/10, 1/20, 1/100,
 at least 4). Misfire and scatter cases and samples with their own base take the reference path
@@ -38,6 +41,7 @@ import numpy as np
 import pandas as pd
 
 from torsionlab.studies import local_executor, run_batches
+from torsionlab.assessment.sample_kernel import numba_available
 from torsionlab.studies.assessment_evaluator import AssessmentEvaluator
 
 MODEL = ROOT / "data" / "paper_powertrain.yaml"
@@ -97,9 +101,9 @@ class _Probe(AssessmentEvaluator):
         return df
 
 
-def pooled(inputs, workers, batch=BATCH, progress=False):
+def pooled(inputs, workers, batch=BATCH, progress=False, kernel="numpy"):
     """(samples/s wall, workers' CPU ms per sample, largest worker's peak RSS [MB])."""
-    ev = _Probe(str(MODEL), "6", "full", n_speeds=400)
+    ev = _Probe(str(MODEL), "6", "full", n_speeds=400, kernel=kernel)
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     with local_executor(workers) as pool:
@@ -117,26 +121,40 @@ def main(argv=None) -> int:
     ap.add_argument("--batch", type=int, default=BATCH, help=f"samples per task (default {BATCH})")
     ap.add_argument("--case", choices=("coupling", "reference", "scatter", "inertia", "pool", "all"),
                     default="all")
+    ap.add_argument("--kernel", choices=("numpy", "numba", "both"), default="both",
+                    help="the sample kernel's Gram stage (default both: numpy, the reference, and numba "
+                         "where installed; the pool runs the fastest)")
     args = ap.parse_args(argv)
     if args.samples < 1 or args.batch < 1:
         ap.error("--samples and --batch must be at least 1")
     counts = {"coupling": args.samples, "reference": max(4, args.samples // 10),
               "scatter": max(4, args.samples // 20), "inertia": max(4, args.samples // 100)}
+    kernels = ["numpy", "numba"] if args.kernel == "both" else [args.kernel]
+    if "numba" in kernels and not numba_available():
+        if args.kernel == "numba":
+            ap.error("--kernel numba needs numba (pip install -e '.[fast]')")
+        kernels.remove("numba")
+        print("numba not installed: the numpy kernel only (pip install -e '.[fast]' for both)")
     print(machine())
-    ev = AssessmentEvaluator(str(MODEL), "6", "full", n_speeds=400)
-    ev(samples(ev, 64, "coupling", seed=0))                               # warm-up: base, store
-    for kind, n in counts.items():
+    evs = {}
+    for kern in kernels:
+        evs[kern] = AssessmentEvaluator(str(MODEL), "6", "full", n_speeds=400, kernel=kern)
+        evs[kern](samples(evs[kern], 64, "coupling", seed=0))              # warm-up: base, store, compile
+    ev = evs[kernels[0]]
+    runs = [(kind, kern) for kind in counts for kern in (kernels if kind == "coupling" else kernels[:1])]
+    for kind, kern in runs:
+        n = counts[kind]
         if args.case not in ("all", kind):
             continue
         inputs = samples(ev, n, "coupling" if kind == "reference" else kind)
-        run = ev
+        run = evs[kern]
         if kind == "scatter":
             ev(samples(ev, 4, "scatter", seed=0))                         # warm-up: per-throw store
         if kind == "reference":
             run = AssessmentEvaluator(str(MODEL), "6", "full", n_speeds=400, fast=False)
             run(samples(ev, 64, "coupling", seed=0))
         wall, cpu_ms, rss = in_process(run, inputs, args.batch, trace=kind == "coupling")
-        label = {"coupling": "coupling only (k_cs, kappa)",
+        label = {"coupling": f"coupling only (k_cs, kappa), {kern} kernel",
                  "reference": "coupling only, reference path (fast=False)",
                  "scatter": "coupling + excitation scatter (12 gains, 12 phases)",
                  "inertia": "with an inertia (J7): a new base per sample"}[kind]
@@ -149,20 +167,21 @@ def main(argv=None) -> int:
         if rss:
             print(f"  resident memory after batch 1 / {len(rss) // 2} / {len(rss)} of {args.batch}: "
                   f"{rss[0]:.0f} / {rss[len(rss) // 2 - 1 if len(rss) > 1 else 0]:.0f} / {rss[-1]:.0f} MB "
-                  f"(peak {max(rss):.0f} MB; store {ev.sample_kernel().nbytes / 2 ** 20:.0f} MB, "
-                  f"{ev.sample_kernel().n} speeds, {ev.sample_kernel().resets} resets)")
+                  f"(peak {max(rss):.0f} MB; store {run.sample_kernel().nbytes / 2 ** 20:.0f} MB, "
+                  f"{run.sample_kernel().n} speeds, {run.sample_kernel().resets} resets)")
     if args.case not in ("all", "pool"):
         return 0
     inputs = samples(ev, args.samples, "coupling", seed=2)
     show = args.samples >= 2000  # a progress line on long runs
-    res = {}
-    for w in (1, 2):
-        res[w] = pooled(inputs, w, args.batch, show)
-        r, cpu_ms, peak = res[w]
-        print(f"coupling only, {args.samples} samples on a local pool of {w} worker(s) (incl. worker "
-              f"set-up): {r:.1f} samples/s wall, {cpu_ms:.2f} ms worker CPU per sample "
-              f"({1e3 / cpu_ms:.0f} samples/s per core), largest worker peak RSS {peak:.0f} MB ({load()})")
-    print(f"scaling 1 -> 2 workers: {res[2][0] / res[1][0]:.2f}x ({load()})")
+    for kern in kernels:
+        res = {}
+        for w in (1, 2):
+            res[w] = pooled(inputs, w, args.batch, show, kern)
+            r, cpu_ms, peak = res[w]
+            print(f"coupling only, {kern} kernel, {args.samples} samples on a local pool of {w} worker(s) "
+                  f"(incl. worker set-up): {r:.1f} samples/s wall, {cpu_ms:.2f} ms worker CPU per sample "
+                  f"({1e3 / cpu_ms:.0f} samples/s per core), largest worker peak RSS {peak:.0f} MB ({load()})")
+        print(f"{kern} kernel: scaling 1 -> 2 workers: {res[2][0] / res[1][0]:.2f}x ({load()})")
     return 0
 
 

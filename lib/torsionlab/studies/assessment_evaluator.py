@@ -73,6 +73,9 @@ class AssessmentEvaluator:
     fast : bool
         Batches through :class:`~torsionlab.assessment.sample_kernel.SampleKernel` (default);
         False: the reference path (``_refine_sets`` on the gear's kernel).
+    kernel : str
+        The sample kernel's Gram stage on the fast path: ``"numpy"`` (default, the reference) or
+        ``"numba"`` (compiled, optional ``fast`` extra; equal to rounding, the same refinement).
     """
 
     model: str
@@ -80,9 +83,17 @@ class AssessmentEvaluator:
     load_case: str = "full"
     n_speeds: int = 400
     fast: bool = True
+    kernel: str = "numpy"
     _pt: object = field(default=None, init=False, repr=False, compare=False)
     _columns: list = field(default=None, init=False, repr=False, compare=False)
     _shared: object = field(default=None, init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        from ..assessment.sample_kernel import KERNELS, numba_available
+        if self.kernel not in KERNELS:
+            raise ValueError(f"kernel must be one of {KERNELS}, not {self.kernel!r}")
+        if self.kernel == "numba" and not numba_available():
+            raise ImportError("kernel='numba' needs numba: pip install -e '.[fast]'")
 
     def __getstate__(self):
         state = dict(self.__dict__)
@@ -225,11 +236,12 @@ class AssessmentEvaluator:
         the shared set-up; None where the kernel has no fast path)."""
         from ..assessment.sample_kernel import SampleKernel
         shared = self._setup() if shared is None else shared
-        if "samples" not in shared:
+        key = "samples" if self.kernel == "numpy" else f"samples:{self.kernel}"
+        if key not in shared:
             ker = shared["kernel"]
-            shared["samples"] = (SampleKernel(ker, shared["grid"], shared["limits"].refinement)
-                                 if SampleKernel.supports(ker) else None)
-        return shared["samples"]
+            shared[key] = (SampleKernel(ker, shared["grid"], shared["limits"].refinement, accel=self.kernel)
+                           if SampleKernel.supports(ker) else None)
+        return shared[key]
 
     def _margins(self, shared, rcases):
         """Component margins (n_samples, n_components) of the cases (samples × load cases)."""
