@@ -22,7 +22,7 @@ from threadpoolctl import threadpool_limits
 from torsionlab.assessment import assess
 from torsionlab.assessment.core import _refine_sets
 from torsionlab.assessment.kernel import ResponseCase
-from torsionlab.assessment.sample_kernel import SampleKernel
+from torsionlab.assessment.sample_kernel import SampleKernel, numba_available
 from torsionlab.reporting import repo_path
 from torsionlab.studies.assessment_evaluator import AssessmentEvaluator
 
@@ -67,7 +67,12 @@ def test_fast_path_equals_assess_per_sample(load_case):
     assert np.ptp(coupling) > 0.05 * np.max(coupling)
 
 
-def test_sample_kernel_follows_the_reference_rule_point_for_point():
+needs_numba = pytest.mark.skipif(not numba_available(), reason="numba not installed (pip install -e '.[fast]')")
+ACCELS = ["numpy", pytest.param("numba", marks=needs_numba)]
+
+
+@pytest.mark.parametrize("accel", ACCELS)
+def test_sample_kernel_follows_the_reference_rule_point_for_point(accel):
     ev = AssessmentEvaluator(MODEL, "6", "full", n_speeds=N_SPEEDS)
     sh = ev._setup()
     ker, ref = sh["kernel"], sh["limits"].refinement
@@ -82,9 +87,10 @@ def test_sample_kernel_follows_the_reference_rule_point_for_point():
         S, _, _, U = _refine_sets(ker, sh["grid"], cases, ref["tolerance"], ref["candidate_fraction"],
                                   ref["max_iterations"], values=False)
     um_ref = np.array([np.where(np.isfinite(u), u, np.inf).max(axis=1) for u in U])
-    sk = SampleKernel(ker, sh["grid"], ref)
-    um, npts = sk.maxima(cases, chunk=5)                            # several chunks
+    sk = SampleKernel(ker, sh["grid"], ref, accel=accel)
+    um, npts, S2 = sk.maxima(cases, chunk=5, speeds=True)           # several chunks
     assert list(npts) == [len(s) for s in S]
+    assert all(np.array_equal(a, b) for a, b in zip(S2, S))         # the same refined speeds
     assert np.all(npts > len(sh["grid"]))                          # every case was refined
     assert np.allclose(um, um_ref, rtol=RTOL, atol=0.0, equal_nan=True)
     # a second call (store warm, refinement speeds met before) gives the same
@@ -138,3 +144,45 @@ def test_pickled_copies_share_one_set_up_per_process():
     assert np.array_equal(a.to_numpy(float), b.to_numpy(float), equal_nan=True)
     other = AssessmentEvaluator(MODEL, "6", "idle", n_speeds=N_SPEEDS)
     assert other._setup() is not ev._setup()                     # another load case, its own
+
+
+@needs_numba
+def test_numba_kernel_equals_the_numpy_kernel_decision_for_decision():
+    """The optional compiled Gram stage against the numpy one (the reference) on many samples
+    spread over the coupling's tolerance and beyond: the same refined speeds for every case (every
+    decision of the rule), the maxima equal to rounding, and through the evaluator the same
+    margins; at part load (a second load table) too."""
+    ev = AssessmentEvaluator(MODEL, "6", "full", n_speeds=N_SPEEDS)
+    sh = ev._setup()
+    ker, ref = sh["kernel"], sh["limits"].refinement
+    k0 = ev.nominal("K7.static_stiffness")
+    rng = np.random.default_rng(11)
+    n = 96
+    ks = k0 * np.exp(rng.uniform(np.log(0.5), np.log(2.0), n))
+    xs = rng.uniform(0.02, 0.25, n)
+    cases = [ResponseCase(1.0, (), float(k), float(x)) for k, x in zip(ks, xs)]
+    cases += [ResponseCase(0.5, (), float(k), None) for k in ks[:8]]     # Eq. 2's κ, another load
+    a = SampleKernel(ker, sh["grid"], ref, accel="numpy")
+    b = SampleKernel(ker, sh["grid"], ref, accel="numba")
+    ua, na, Sa = a.maxima(cases, speeds=True)
+    ub, nb, Sb = b.maxima(cases, speeds=True)
+    assert np.array_equal(na, nb)
+    assert all(np.array_equal(x, y) for x, y in zip(Sa, Sb))
+    assert np.all(na > len(sh["grid"]))
+    # the same expressions, the products and order sums in another order: a few units of rounding
+    # of each amplitude sum (24 orders of 4-term products), i.e. well inside 1e-13 relative
+    assert np.allclose(ub, ua, rtol=1e-13, atol=0.0, equal_nan=True)
+    assert np.array_equal(np.isfinite(ua), np.isfinite(ub))
+    inp = _far_samples(ev)
+    fast_np = ev(inp)
+    fast_nb = AssessmentEvaluator(MODEL, "6", "full", n_speeds=N_SPEEDS, kernel="numba")(inp)
+    assert list(fast_np.columns) == list(fast_nb.columns)
+    assert np.allclose(fast_nb.to_numpy(float), fast_np.to_numpy(float), rtol=1e-13, equal_nan=True)
+
+
+def test_kernel_option_is_checked():
+    with pytest.raises(ValueError):
+        AssessmentEvaluator(MODEL, "6", "full", n_speeds=N_SPEEDS, kernel="fortran")
+    if not numba_available():
+        with pytest.raises(ImportError):
+            AssessmentEvaluator(MODEL, "6", "full", n_speeds=N_SPEEDS, kernel="numba")

@@ -695,20 +695,25 @@ class SampleKernel:
         return self._checks(n, p, li, Tsyn, list(aC) if cv else [], xpow2, kcs, kc1, kap, ang)
 
     # ------------------------------------------------------------------ refinement
-    def maxima(self, cases, chunk: int = CHUNK_CASES):
+    def maxima(self, cases, chunk: int = CHUNK_CASES, speeds: bool = False):
         """Largest utilisation of every check over each case's refined speeds, ``(C, n_checks)``
-        (non-finite utilisations count as inf), and the number of refined speeds per case."""
+        (non-finite utilisations count as inf), and the number of refined speeds per case
+        (``speeds``: and a list of each case's refined speeds, sorted — the rule's decisions)."""
         from threadpoolctl import threadpool_limits
         cases = list(cases)
         C = len(cases)
         out = np.empty((C, self.nchk))
         npts = np.zeros(C, dtype=int)
+        S = []
         with threadpool_limits(1):          # small products: BLAS threads would only spin
             for a in range(0, C, chunk):
                 part = cases[a:a + chunk]
-                r, npts[a:a + len(part)] = self._refine(part)
+                r, npts[a:a + len(part)], (s, cid) = self._refine(part)
                 out[a:a + len(part), self._perm] = r
-        return out, npts
+                if speeds:
+                    o = np.lexsort((s, cid))
+                    S += np.split(s[o], np.cumsum(np.bincount(cid, minlength=len(part)))[:-1])
+        return (out, npts, S) if speeds else (out, npts)
 
     def _refine(self, cases):
         """:func:`~torsionlab.assessment.core._refine_sets` over ``cases`` on one pool of points.
@@ -807,4 +812,4 @@ class SampleKernel:
             mk[ga] = True
             mk[gb] = True
             test = np.flatnonzero(mk)
-        return res, npts
+        return res, npts, (s[:n], cid[:n])
