@@ -97,17 +97,16 @@ def _gram_numba():
         return fn
     import numba
 
-    @numba.njit(cache=True, nogil=True)
+    @numba.njit(cache=True, nogil=True, error_model="numpy")
     def gram_stage(gram, p, F2, beta, nsq, cvc, sm, xp, av):
         n, O = F2.shape
         ncol = gram.shape[3]
         npw = ncol - nsq
         ncv = cvc.shape[0]
-        amp = np.empty(ncol)
+        acc = np.zeros(nsq)
         for i in range(n):
             g = gram[p[i]]
-            for c in range(nsq):
-                sm[i, c] = 0.0
+            acc[:] = 0.0
             for o in range(O):
                 f2 = F2[i, o]
                 br = beta[i, o].real
@@ -116,16 +115,23 @@ def _gram_numba():
                 c1 = f2 * (-2.0 * br)
                 c2 = f2 * (2.0 * bi)
                 c3 = f2 * (br * br + bi * bi)
-                for c in range(ncol):
-                    v = c0 * g[o, 0, c] + c1 * g[o, 1, c] + c2 * g[o, 2, c] + c3 * g[o, 3, c]
-                    amp[c] = 0.0 if v < 0.0 else v
+                g0 = g[o, 0]
+                g1 = g[o, 1]
+                g2 = g[o, 2]
+                g3 = g[o, 3]
                 for c in range(nsq):
-                    a = np.sqrt(amp[c])
-                    sm[i, c] += a
+                    v = c0 * g0[c] + c1 * g1[c] + c2 * g2[c] + c3 * g3[c]
+                    acc[c] += np.sqrt(0.0 if v < 0.0 else v)
                 for q in range(npw):
-                    xp[q, i, o] = amp[nsq + q]
+                    c = nsq + q
+                    v = c0 * g0[c] + c1 * g1[c] + c2 * g2[c] + c3 * g3[c]
+                    xp[q, i, o] = 0.0 if v < 0.0 else v
                 for q in range(ncv):
-                    av[q, i, o] = np.sqrt(amp[cvc[q]])
+                    c = cvc[q]
+                    v = c0 * g0[c] + c1 * g1[c] + c2 * g2[c] + c3 * g3[c]
+                    av[q, i, o] = np.sqrt(0.0 if v < 0.0 else v)
+            for c in range(nsq):
+                sm[i, c] = acc[c]
 
     _NUMBA["gram"] = gram_stage
     return gram_stage
@@ -518,7 +524,11 @@ class SampleKernel:
         A = self.arr
         n, O, ne = p.size, self.O, self.ne
         jit = self.accel == "numba"
-        if not jit:
+        if jit:
+            # items by stored speed: the items of a speed reuse its stored rows from the cache
+            order = np.argsort(p, kind="stable")
+            p, c = p[order], c[order]
+        else:
             # items sorted by (number of items at their stored speed, speed): the items of a speed
             # are contiguous, the speeds with equal counts too (one product for several speeds)
             o1 = np.argsort(p, kind="stable")
@@ -569,8 +579,6 @@ class SampleKernel:
             Tsyn[:, self.cpos] = Tc.sum(axis=1)
         av_cvib = [Tc if v is None else v for v in av_cvib]
         u = self._checks(n, p, li, Tsyn, av_cvib, xpow2, kcs, kc1, kap, ang)
-        if jit:
-            return u
         out = np.empty_like(u)
         out[order] = u
         return out
@@ -601,7 +609,11 @@ class SampleKernel:
                 r0, r1 = first[a], first[a] + G * m                           # its items
                 # (G, O, m, 4) view: the inner (m, 4) matrices have a row stride (no copy needed)
                 cf = coef[r0:r1].reshape(G, m, O, 4).transpose(0, 2, 1, 3)
-                out = np.matmul(cf, gram[up[a:a + G]])                        # (G, O, m, ncol)
+                u0 = up[a]
+                # the stored rows of the G speeds: a view where they are consecutive in the store
+                # (the initial grid, runs of refinement speeds), else a gathered copy
+                gs = gram[u0:u0 + G] if up[a + G - 1] - u0 == G - 1 else gram[up[a:a + G]]
+                out = np.matmul(cf, gs)                                       # (G, O, m, ncol)
                 for q, col in enumerate(pw_cols):
                     xpow2[q][r0:r1] = np.maximum(out[..., col], 0.0).transpose(0, 2, 1).reshape(-1, O)
                 amp = out                       # the power columns were taken: one contiguous root
@@ -609,7 +621,7 @@ class SampleKernel:
                     np.sqrt(amp, out=amp)
                 sm = amp.sum(axis=1)[..., :nsq]                               # (G, m, nsq)
                 if np.isnan(sm).any():                                        # rounding below 0
-                    amp = np.sqrt(np.maximum(np.matmul(cf, gram[up[a:a + G]])[..., :nsq], 0.0))
+                    amp = np.sqrt(np.maximum(np.matmul(cf, gs)[..., :nsq], 0.0))
                     sm = amp.sum(axis=1)
                 sm = sm.reshape(-1, nsq)
                 Tsyn[r0:r1, gel] = sm[:, :nge]
