@@ -137,6 +137,30 @@ def _gram_numba():
     return gram_stage
 
 
+def _lin_numba():
+    """The compiled linear checks (the same expressions as :meth:`SampleKernel._checks`' numpy
+    form, hence the same values): vibratory-only columns ``T[e] w``, the others
+    ``|T[e] fac + pre| / den``, the per-load tables read at (load row, stored point)."""
+    fn = _NUMBA.get("lin")
+    if fn is not None:
+        return fn
+    import numba
+
+    @numba.njit(cache=True, nogil=True, error_model="numpy")
+    def lin_checks(T, li, p, ez, linw, eg, fac, pre, den, u, a):
+        n = T.shape[0]
+        nz, ng = ez.shape[0], eg.shape[0]
+        for i in range(n):
+            lr, pr = li[i], p[i]
+            for j in range(nz):
+                u[i, a + j] = T[i, ez[j]] * linw[lr, pr, j]
+            for j in range(ng):
+                u[i, a + nz + j] = abs(T[i, eg[j]] * fac[j] + pre[lr, pr, j]) / den[lr, pr, j]
+
+    _NUMBA["lin"] = lin_checks
+    return lin_checks
+
+
 def _seg_max(u, starts):
     """Per segment (rows from ``starts``) the largest finite utilisation (non-finite as −1, the
     rule's maximum) and the largest with non-finite as inf (the result's)."""
@@ -213,6 +237,10 @@ class SampleKernel:
         self._lin_col = np.empty(len(k.k_lin), int)
         self._lin_col[lin_order] = np.arange(len(k.k_lin))
         self._lin_bad = False
+        if k.k_lin:                                  # the numba form's index and factor arrays
+            self._lin_ez = np.ascontiguousarray(np.atleast_1d(k.lin_e)[self._lin_zero], dtype=np.int64)
+            self._lin_eg = np.ascontiguousarray(np.atleast_1d(k.lin_e)[self._lin_gen], dtype=np.int64)
+            self._lin_fg = np.ascontiguousarray(np.atleast_1d(k.lin_fac)[self._lin_gen], dtype=float)
         lin_checks = [k.k_lin[j] for j in lin_order]
         for kind, idx in (("lin", lin_checks), ("mean", k.k_mean), ("cvib", k.k_cvib), ("power", k.k_power),
                           ("angle", k.k_angle)):
@@ -479,6 +507,12 @@ class SampleKernel:
             # vibratory-only checks (no mean-torque term): u = T_syn · fac/(|div| L), one product
             z, g = self._lin_zero, self._lin_gen
             ul = u[:, a:b]
+            if self.accel == "numba":
+                lt = self.lt
+                _lin_numba()(Tsyn, li.astype(np.int64, copy=False), p.astype(np.int64, copy=False),
+                             self._lin_ez, lt["linw"], self._lin_eg, self._lin_fg, lt["linpre_g"],
+                             lt["linden_g"], u, a)
+                z = g = np.zeros(0, int)                                      # done
             if z.size:
                 np.multiply(Tsyn[:, k.lin_e[z]], self._lg("linw", li, p), out=ul[:, :z.size])
             if g.size:
