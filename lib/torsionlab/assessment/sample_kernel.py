@@ -161,6 +161,34 @@ def _lin_numba():
     return lin_checks
 
 
+def _peaks_numba():
+    """The compiled candidate test of the refinement rule (the same comparisons as the numpy
+    form: a point is a candidate when in some check ``u >= left``, ``u >= right`` and
+    ``u >= threshold``, each false with a NaN; stops at the first such check)."""
+    fn = _NUMBA.get("peaks")
+    if fn is not None:
+        return fn
+    import numba
+
+    @numba.njit(cache=True, nogil=True)
+    def peaks(U, t, left, right, cid, thr):
+        nt = t.shape[0]
+        nchk = U.shape[1]
+        m = np.zeros(nt, np.bool_)
+        for r in range(nt):
+            i = t[r]
+            a, b, c = left[i], right[i], cid[i]
+            for j in range(nchk):
+                u = U[i, j]
+                if u >= thr[c, j] and u >= U[a, j] and u >= U[b, j]:
+                    m[r] = True
+                    break
+        return m
+
+    _NUMBA["peaks"] = peaks
+    return peaks
+
+
 def _seg_max(u, starts):
     """Per segment (rows from ``starts``) the largest finite utilisation (non-finite as −1, the
     rule's maximum) and the largest with non-finite as inf (the result's)."""
@@ -810,12 +838,15 @@ class SampleKernel:
             thr = np.where(ok, self.frac * umax, np.nan)                      # no candidate where not ok
             # a candidate: u >= left, u >= right and u >= thr in some check, i.e. u >= their
             # maximum (a NaN among them, as the NaN threshold, fails both forms)
-            bar = U[left[t]]
-            np.maximum(bar, U[right[t]], out=bar)
-            np.maximum(bar, thr[cid[t]], out=bar)
-            with np.errstate(invalid="ignore"):
-                m = (U[t] >= bar).any(axis=1)
-            cand = t[m]
+            if self.accel == "numba":
+                cand = t[_peaks_numba()(U, t, left, right, cid, thr)]
+            else:
+                bar = U[left[t]]
+                np.maximum(bar, U[right[t]], out=bar)
+                np.maximum(bar, thr[cid[t]], out=bar)
+                with np.errstate(invalid="ignore"):
+                    m = (U[t] >= bar).any(axis=1)
+                cand = t[m]
             # the two midpoints of each candidate (an interval by its left end), rounded to 1e-9
             mk = np.zeros(n, bool)
             mk[left[cand]] = True
