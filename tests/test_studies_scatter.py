@@ -223,7 +223,8 @@ def test_bad_excitation_scatter_and_report_keys_give_one_line_and_exit_2(tmp_pat
            ({"report": {"samples": 0}}, "report.samples"),
            ({"report": {"smaples": 4}}, "did you mean 'samples'"),
            ({"report": {"sensitivity_samples": 4}}, "needs a sensitivity section"),
-           ({"evaluate": {"kind": "assessment", "n_speeds": 3}}, "evaluate.n_speeds")]
+           ({"evaluate": {"kind": "assessment", "n_speeds": 3}}, "evaluate.n_speeds"),
+           ({"evaluate": {"kind": "assessment", "kernel": "fortran"}}, "evaluate.kernel")]
     for change, needle in bad:
         d = dict(base)
         d.update(change)
@@ -245,6 +246,21 @@ def test_assessment_speed_grid_reaches_the_evaluator():
                            source="s.yaml")
     from torsionlab.studies.assessment_evaluator import AssessmentEvaluator
     assert evaluator_for(spec).n_speeds == AssessmentEvaluator("m.yaml", "6").n_speeds  # its default
+    assert evaluator_for(spec).kernel == "numpy"                                         # the reference
+
+
+def test_assessment_kernel_reaches_the_evaluator():
+    from torsionlab.assessment.sample_kernel import numba_available
+    from torsionlab.errors import ModelError
+    from torsionlab.studies.evaluators import evaluator_for
+    spec = study_from_dict({"model": "m.yaml", "gear": "6", "evaluate": {"kind": "assessment", "kernel": "numba"},
+                            "parameters": {"K7.static_stiffness": {"dist": "normal", "rel_sd": 0.1}}},
+                           source="s.yaml")
+    if numba_available():
+        assert evaluator_for(spec).kernel == "numba"
+    else:
+        with pytest.raises(ModelError, match="needs numba"):
+            evaluator_for(spec)
 
 
 def test_scatter_alone_is_a_study_and_report_counts_default_to_the_file():

@@ -657,8 +657,8 @@ class SampleKernel:
         np.multiply(F2, 2.0 * beta.imag, out=coef[..., 2])
         coef[..., 0] = F2
         np.multiply(F2, beta.real ** 2 + beta.imag ** 2, out=coef[..., 3])
-        ang = np.empty((n, self.n_angle))
         gel, nsq, nge = self._gel, self._nsq, len(self._gel)
+        SM = np.empty((n, nsq))                                               # the order sums
         xpow2 = [np.empty((n, O)) for _ in pw_cols]
         av_cvib = [None if col is None else np.empty((n, O)) for col in cv_cols]
         gram = A["gram"]
@@ -676,21 +676,21 @@ class SampleKernel:
                 # (the initial grid, runs of refinement speeds), else a gathered copy
                 gs = gram[u0:u0 + G] if up[a + G - 1] - u0 == G - 1 else gram[up[a:a + G]]
                 out = np.matmul(cf, gs)                                       # (G, O, m, ncol)
-                for q, col in enumerate(pw_cols):
-                    xpow2[q][r0:r1] = np.maximum(out[..., col], 0.0).transpose(0, 2, 1).reshape(-1, O)
+                for q, col in enumerate(pw_cols):                             # (G, O, m) into (G, m, O)
+                    np.maximum(out[..., col], 0.0, out=xpow2[q][r0:r1].reshape(G, m, O).transpose(0, 2, 1))
                 amp = out                       # the power columns were taken: one contiguous root
                 with np.errstate(invalid="ignore"):
                     np.sqrt(amp, out=amp)
-                sm = amp.sum(axis=1)[..., :nsq]                               # (G, m, nsq)
+                sm = SM[r0:r1].reshape(G, m, nsq)
+                np.sum(amp[..., :nsq], axis=1, out=sm)                        # over the orders
                 if np.isnan(sm).any():                                        # rounding below 0
                     amp = np.sqrt(np.maximum(np.matmul(cf, gs)[..., :nsq], 0.0))
-                    sm = amp.sum(axis=1)
-                sm = sm.reshape(-1, nsq)
-                Tsyn[r0:r1, gel] = sm[:, :nge]
-                ang[r0:r1] = sm[:, nge:]
+                    np.sum(amp, axis=1, out=sm)
                 for q, col in enumerate(cv_cols):
                     if col is not None:
                         av_cvib[q][r0:r1] = amp[..., col].transpose(0, 2, 1).reshape(-1, O)
+        Tsyn[:, gel] = SM[:, :nge]
+        ang = SM[:, nge:]
         return ang, xpow2, av_cvib
 
     def _items(self, p, c, lpos, tab):

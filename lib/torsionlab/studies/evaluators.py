@@ -163,6 +163,13 @@ def evaluator_for(spec):
             pt.element(n)
         return e
     from .assessment_evaluator import AssessmentEvaluator
+    kw = {}
     if "n_speeds" in ev:
-        return AssessmentEvaluator(str(spec.model), gear, spec.load_case, n_speeds=int(ev["n_speeds"]))
-    return AssessmentEvaluator(str(spec.model), gear, spec.load_case)
+        kw["n_speeds"] = int(ev["n_speeds"])
+    if "kernel" in ev:
+        from ..assessment.sample_kernel import numba_available
+        if ev["kernel"] == "numba" and not numba_available():
+            raise ModelError("evaluate.kernel numba needs numba (pip install -e '.[fast]')",
+                             source=spec.source, field="evaluate.kernel", value=ev["kernel"])
+        kw["kernel"] = str(ev["kernel"])
+    return AssessmentEvaluator(str(spec.model), gear, spec.load_case, **kw)

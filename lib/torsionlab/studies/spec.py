@@ -52,7 +52,7 @@ _TOP = {"name", "description", "model", "gear", "gears", "load_case", "samples",
         "probability", "sensitivity", "evaluate", "report", "source", "sources"}
 #: What a sample is evaluated by: the assessment (default) or one harmonic torque's element torques.
 EVALUATE_KINDS = {
-    "assessment": {"kind", "n_speeds"},
+    "assessment": {"kind", "n_speeds", "kernel"},
     "harmonic_torque": {"kind", "excite", "frequency_hz", "torque_amplitude", "limits"},
 }
 _DESIGN = {"method", "samples", "variables", "seed"}
@@ -459,6 +459,11 @@ def study_from_dict(data: dict, source: str = "<study>", base_dir=None) -> Study
     if ev["kind"] == "assessment" and "n_speeds" in ev:
         ev = dict(ev, n_speeds=int(parse_number(ev["n_speeds"], source=source,
                                                 field="evaluate.n_speeds", integer=True, lo=10)))
+    if ev["kind"] == "assessment" and "kernel" in ev:
+        from ..assessment.sample_kernel import KERNELS
+        if ev["kernel"] not in KERNELS:
+            raise ModelError(f"evaluate.kernel must be one of {', '.join(KERNELS)}", source=source,
+                             field="evaluate.kernel", value=ev["kernel"])
     report = data.get("report") or {}
     if not isinstance(report, dict):
         raise ModelError("report must be a mapping {samples: n, sensitivity_samples: m}",
