@@ -169,15 +169,15 @@ def test_numba_kernel_equals_the_numpy_kernel_decision_for_decision():
     assert np.array_equal(na, nb)
     assert all(np.array_equal(x, y) for x, y in zip(Sa, Sb))
     assert np.all(na > len(sh["grid"]))
-    # the same expressions, the products and order sums in another order: a few units of rounding
-    # of each amplitude sum (24 orders of 4-term products), i.e. well inside 1e-13 relative
-    assert np.allclose(ub, ua, rtol=1e-13, atol=0.0, equal_nan=True)
+    # the same expressions, the 4-term products rounded in another order (the numpy form's BLAS):
+    # rounding of the Gram form's |T|^2 (measured <= 1.3e-15 relative on 2000 cases)
+    assert np.allclose(ub, ua, rtol=1e-14, atol=0.0, equal_nan=True)
     assert np.array_equal(np.isfinite(ua), np.isfinite(ub))
     inp = _far_samples(ev)
     fast_np = ev(inp)
     fast_nb = AssessmentEvaluator(MODEL, "6", "full", n_speeds=N_SPEEDS, kernel="numba")(inp)
     assert list(fast_np.columns) == list(fast_nb.columns)
-    assert np.allclose(fast_nb.to_numpy(float), fast_np.to_numpy(float), rtol=1e-13, equal_nan=True)
+    assert np.allclose(fast_nb.to_numpy(float), fast_np.to_numpy(float), rtol=1e-14, atol=0.0, equal_nan=True)
 
 
 def test_kernel_option_is_checked():
