@@ -32,14 +32,33 @@ organised for throughput (issue 16):
   positive its case is tested whole).
 
 Only the fast path is covered (one frequency-dependent element, the coupling; an engine with
-cylinder spectra): :meth:`SampleKernel.supports`. Measured (``benchmarks/bench_study.py``, gear 6,
-full load, 400 speeds, 10 000 samples, shared 2-core machine): 5.5–6.5 ms of CPU per coupling
-sample at load 5–6 (7.3 ms before the session-4 changes at load 8; 15.3 ms through
-``_refine_sets`` at load 10–12). Of it ~1.5 ms is the Gram products, square roots and order sums
-(the square roots near the core's throughput), ~1 ms the 84 checks, ~1 ms the rule's bookkeeping.
-A threshold-only pruning of points by a triangle-inequality bound was tried and dropped: the
-bound is tight (median 1.04×) but the crank shafts' stress checks are flat over speed (60–80 % of
-the grid points lie above 0.8 × their maximum), so ~97 % of the points still need exact values.
+cylinder spectra): :meth:`SampleKernel.supports`.
+
+Two kernels (``accel``): ``"numpy"``, the reference — items sorted by stored speed, one small
+matrix product per (stored speed, order) for all the items at that speed, one contiguous square
+root, order sums — and ``"numba"`` (optional, ``pip install -e '.[fast]'``): the same
+expressions compiled into one loop per item (the Gram coefficients, the 28 columns' ``|T|²``,
+square roots and order sums; the 79 linear checks; the rule's candidate test, which stops at a
+point's first candidate check). The numba kernel gives the same refined speeds for every case
+and maxima equal to the numpy kernel's within 1.3e-15 relative (2000 cases; tested at 1e-14),
+both within 2e-15 of ``_refine_sets`` (the complex form). The numpy kernel's results are
+bit-identical to the session-4 code (2000 cases).
+
+Measured (``benchmarks/bench_study.py --samples 10000``, gear 6, full load, 400 speeds, the
+shared 2-core AMD EPYC of session 5, process CPU time; session-4 code run in the same period):
+MEASURED. Of the numpy kernel's time ~2.5 ms is the Gram stage (the products ~0.9 ms and square
+roots ~1 ms near the core's throughput: 26 columns × 24 orders per point, ~1100 points per
+sample), ~0.8 ms the 84 checks, ~0.6 ms the rule's bookkeeping; the numba kernel's Gram stage is
+~0.6 ms, its checks ~0.3 ms.
+
+Pruning was studied and dropped. A threshold-only pruning of points by a triangle-inequality
+bound (session 4): the bound is tight (median 1.04×) but the crank shafts' stress checks are
+flat over speed (60–80 % of the grid points above 0.8 × their maximum), so ~97 % of the points
+still needed exact values. Lower and upper bounds with the rule's local-peak condition do not
+help either: in the flat regions a point's candidacy is decided by comparing nearly equal
+neighbours (``u ≥ left``, ``u ≥ right``), which bounds ~4 % wide cannot decide, and the lower
+bound ``Σ_o |F_o| | |a| − |β||b| |`` costs an elementwise pass per (order, column), as much in
+numpy as the exact square root it would save.
 """
 from __future__ import annotations
 

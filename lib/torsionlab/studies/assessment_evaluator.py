@@ -32,7 +32,10 @@ already met (the initial grid and the dyadic refinement points coincide between 
 store is bounded, :data:`~torsionlab.assessment.sample_kernel.STORE_BYTES`). ``fast=False`` runs
 the reference path (:func:`torsionlab.assessment.core._refine_sets` on the kernel, the same
 values to rounding; tested), which misfire and scatter cases and samples with their own base
-always take (it is the faster there: per-throw terms, a base built per sample).
+always take (it is the faster there: per-throw terms, a base built per sample). ``kernel``
+chooses the sample kernel's compiled form (``"numba"``, the optional ``fast`` extra; study files:
+``evaluate: {kind: assessment, kernel: numba}``) or the numpy one (default, the reference); both
+give the same refined speeds and margins equal to rounding (tested).
 """
 from __future__ import annotations
 
