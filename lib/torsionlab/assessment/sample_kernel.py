@@ -49,8 +49,8 @@ shared 2-core AMD EPYC of session 5 at load 3.4–6.5, process CPU time): numba 
 CPU per coupling sample in one process (360 samples/s per core), 2.3 ms on a pool worker (440/s);
 numpy kernel 4.9–6.0 ms (167–204/s), the session-4 code 4.9–5.5 ms (182–205/s) in the same half
 hour; interleaved in one process the numba kernel takes 0.42–0.43× and the numpy kernel
-0.93–0.98× the session-4 code's CPU (which is ~25 % slower on this machine than on session 4's,
-where it gave 5.5–6.5 ms at load 5–6); the reference ``_refine_sets`` 18.6 ms. Of the numpy kernel's time ~2.5 ms is the Gram stage (the products ~0.9 ms and square
+0.93–0.98× the session-4 code's CPU (session 4, another CPU: 5.8–6.0 ms); the reference
+``_refine_sets`` 18.6 ms. Of the numpy kernel's time ~2.5 ms is the Gram stage (the products ~0.9 ms and square
 roots ~1 ms near the core's throughput: 26 columns × 24 orders per point, ~1100 points per
 sample), ~0.8 ms the 84 checks, ~0.6 ms the rule's bookkeeping; the numba kernel's Gram stage is
 ~0.6 ms, its checks ~0.3 ms.
