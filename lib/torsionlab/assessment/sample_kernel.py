@@ -32,14 +32,37 @@ organised for throughput (issue 16):
   positive its case is tested whole).
 
 Only the fast path is covered (one frequency-dependent element, the coupling; an engine with
-cylinder spectra): :meth:`SampleKernel.supports`. Measured (``benchmarks/bench_study.py``, gear 6,
-full load, 400 speeds, 10 000 samples, shared 2-core machine): 5.5–6.5 ms of CPU per coupling
-sample at load 5–6 (7.3 ms before the session-4 changes at load 8; 15.3 ms through
-``_refine_sets`` at load 10–12). Of it ~1.5 ms is the Gram products, square roots and order sums
-(the square roots near the core's throughput), ~1 ms the 84 checks, ~1 ms the rule's bookkeeping.
-A threshold-only pruning of points by a triangle-inequality bound was tried and dropped: the
-bound is tight (median 1.04×) but the crank shafts' stress checks are flat over speed (60–80 % of
-the grid points lie above 0.8 × their maximum), so ~97 % of the points still need exact values.
+cylinder spectra): :meth:`SampleKernel.supports`.
+
+Two kernels (``accel``): ``"numpy"``, the reference — items sorted by stored speed, one small
+matrix product per (stored speed, order) for all the items at that speed, one contiguous square
+root, order sums — and ``"numba"`` (optional, ``pip install -e '.[fast]'``): the same
+expressions compiled into one loop per item (the Gram coefficients, the 28 columns' ``|T|²``,
+square roots and order sums; the 79 linear checks; the rule's candidate test, which stops at a
+point's first candidate check). The numba kernel gives the same refined speeds for every case
+and maxima equal to the numpy kernel's within 1.3e-15 relative (2000 cases; tested at 1e-14),
+both within 2e-15 of ``_refine_sets`` (the complex form). The numpy kernel's results are
+bit-identical to the session-4 code (2000 cases).
+
+Measured (``benchmarks/bench_study.py --samples 10000``, gear 6, full load, 400 speeds, the
+shared 2-core AMD EPYC of session 5 at load 3.4–6.5, process CPU time): numba kernel 2.8 ms of
+CPU per coupling sample in one process (360 samples/s per core), 2.3 ms on a pool worker (440/s);
+numpy kernel 4.9–6.0 ms (167–204/s), the session-4 code 4.9–5.5 ms (182–205/s) in the same half
+hour; interleaved in one process the numba kernel takes 0.42–0.43× and the numpy kernel
+0.93–0.98× the session-4 code's CPU (session 4, another CPU: 5.8–6.0 ms); the reference
+``_refine_sets`` 18.6 ms. Of the numpy kernel's time ~2.5 ms is the Gram stage (the products ~0.9 ms and square
+roots ~1 ms near the core's throughput: 26 columns × 24 orders per point, ~1100 points per
+sample), ~0.8 ms the 84 checks, ~0.6 ms the rule's bookkeeping; the numba kernel's Gram stage is
+~0.6 ms, its checks ~0.3 ms.
+
+Pruning was studied and dropped. A threshold-only pruning of points by a triangle-inequality
+bound (session 4): the bound is tight (median 1.04×) but the crank shafts' stress checks are
+flat over speed (60–80 % of the grid points above 0.8 × their maximum), so ~97 % of the points
+still needed exact values. Lower and upper bounds with the rule's local-peak condition do not
+help either: in the flat regions a point's candidacy is decided by comparing nearly equal
+neighbours (``u ≥ left``, ``u ≥ right``), which bounds ~4 % wide cannot decide, and the lower
+bound ``Σ_o |F_o| | |a| − |β||b| |`` costs an elementwise pass per (order, column), as much in
+numpy as the exact square root it would save.
 """
 from __future__ import annotations
 
@@ -48,7 +71,7 @@ import numpy as np
 from ..components.coupling import coupling_stiffness as _kc
 from . import methods
 
-__all__ = ["SampleKernel", "STORE_BYTES", "BLOCK_ITEMS", "CHUNK_CASES"]
+__all__ = ["SampleKernel", "STORE_BYTES", "BLOCK_ITEMS", "CHUNK_CASES", "KERNELS", "numba_available"]
 
 #: Largest store of base products per kernel [bytes]; a fuller store is dropped and rebuilt.
 STORE_BYTES = 256 * 2 ** 20
@@ -64,8 +87,129 @@ CHUNK_CASES = 32
 
 def _util(v, l):
     """Utilisation ``|v|/l`` (``l > 0``), else inf where ``v ≠ 0`` (= ``core._util``)."""
+    if np.all(l > 0):                   # the common case: the same values, fewer temporaries
+        return np.abs(v) / l
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(l > 0, np.abs(v) / np.where(l > 0, l, 1.0), np.where(np.abs(v) > 0, np.inf, 0.0))
+
+
+#: Kernels of the Gram stage: "numpy" (the reference) and "numba" (optional, ``pip install -e '.[fast]'``).
+KERNELS = ("numpy", "numba")
+_NUMBA = {}
+
+
+def numba_available() -> bool:
+    """Whether the optional numba kernel can be used (numba importable)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _gram_numba():
+    """The compiled Gram stage (built on first use; numba's on-disk cache across processes):
+    per item ``i`` (store point ``p[i]``) and order ``o`` the coefficients ``|F|², −2|F|² Re β,
+    2|F|² Im β, |F|²|β|²`` on the stored rows give ``|T|²`` of every Gram column (the same
+    expressions as the numpy stage's ``coef`` and product); the first ``nsq`` columns are summed
+    over the orders as amplitudes ``√max(|T|², 0)`` (NaN kept), the others (the power elements'
+    squared deflections) are returned per order as ``max(|T|², 0)``, and the columns ``cvc`` also
+    per order as amplitudes. Sums run over the orders in order (as numpy's sum over that axis)."""
+    fn = _NUMBA.get("gram")
+    if fn is not None:
+        return fn
+    import numba
+
+    @numba.njit(cache=True, nogil=True, error_model="numpy")
+    def gram_stage(gram, p, F2, beta, nsq, cvc, sm, xp, av):
+        n, O = F2.shape
+        ncol = gram.shape[3]
+        npw = ncol - nsq
+        ncv = cvc.shape[0]
+        acc = np.zeros(nsq)
+        for i in range(n):
+            g = gram[p[i]]
+            acc[:] = 0.0
+            for o in range(O):
+                f2 = F2[i, o]
+                br = beta[i, o].real
+                bi = beta[i, o].imag
+                c0 = f2
+                c1 = f2 * (-2.0 * br)
+                c2 = f2 * (2.0 * bi)
+                c3 = f2 * (br * br + bi * bi)
+                g0 = g[o, 0]
+                g1 = g[o, 1]
+                g2 = g[o, 2]
+                g3 = g[o, 3]
+                for c in range(nsq):
+                    v = c0 * g0[c] + c1 * g1[c] + c2 * g2[c] + c3 * g3[c]
+                    acc[c] += np.sqrt(0.0 if v < 0.0 else v)
+                for q in range(npw):
+                    c = nsq + q
+                    v = c0 * g0[c] + c1 * g1[c] + c2 * g2[c] + c3 * g3[c]
+                    xp[q, i, o] = 0.0 if v < 0.0 else v
+                for q in range(ncv):
+                    c = cvc[q]
+                    v = c0 * g0[c] + c1 * g1[c] + c2 * g2[c] + c3 * g3[c]
+                    av[q, i, o] = np.sqrt(0.0 if v < 0.0 else v)
+            for c in range(nsq):
+                sm[i, c] = acc[c]
+
+    _NUMBA["gram"] = gram_stage
+    return gram_stage
+
+
+def _lin_numba():
+    """The compiled linear checks (the same expressions as :meth:`SampleKernel._checks`' numpy
+    form, hence the same values): vibratory-only columns ``T[e] w``, the others
+    ``|T[e] fac + pre| / den``, the per-load tables read at (load row, stored point)."""
+    fn = _NUMBA.get("lin")
+    if fn is not None:
+        return fn
+    import numba
+
+    @numba.njit(cache=True, nogil=True, error_model="numpy")
+    def lin_checks(T, li, p, ez, linw, eg, fac, pre, den, u, a):
+        n = T.shape[0]
+        nz, ng = ez.shape[0], eg.shape[0]
+        for i in range(n):
+            lr, pr = li[i], p[i]
+            for j in range(nz):
+                u[i, a + j] = T[i, ez[j]] * linw[lr, pr, j]
+            for j in range(ng):
+                u[i, a + nz + j] = abs(T[i, eg[j]] * fac[j] + pre[lr, pr, j]) / den[lr, pr, j]
+
+    _NUMBA["lin"] = lin_checks
+    return lin_checks
+
+
+def _peaks_numba():
+    """The compiled candidate test of the refinement rule (the same comparisons as the numpy
+    form: a point is a candidate when in some check ``u >= left``, ``u >= right`` and
+    ``u >= threshold``, each false with a NaN; stops at the first such check)."""
+    fn = _NUMBA.get("peaks")
+    if fn is not None:
+        return fn
+    import numba
+
+    @numba.njit(cache=True, nogil=True)
+    def peaks(U, t, left, right, cid, thr):
+        nt = t.shape[0]
+        nchk = U.shape[1]
+        m = np.zeros(nt, np.bool_)
+        for r in range(nt):
+            i = t[r]
+            a, b, c = left[i], right[i], cid[i]
+            for j in range(nchk):
+                u = U[i, j]
+                if u >= thr[c, j] and u >= U[a, j] and u >= U[b, j]:
+                    m[r] = True
+                    break
+        return m
+
+    _NUMBA["peaks"] = peaks
+    return peaks
 
 
 def _seg_max(u, starts):
@@ -92,11 +236,20 @@ class SampleKernel:
         ``tolerance``, ``candidate_fraction``, ``max_iterations`` (the limits file's).
     store_bytes : int
         Bound of the store of base products [bytes].
+    accel : str
+        Kernel of the Gram stage: ``"numpy"`` (default, the reference) or ``"numba"`` (the same
+        expressions compiled into one loop per item; equal to the numpy stage to rounding and
+        with the same refinement decisions, tested; needs the ``fast`` extra).
     """
 
-    def __init__(self, kernel, grid, refinement, store_bytes: int = STORE_BYTES):
+    def __init__(self, kernel, grid, refinement, store_bytes: int = STORE_BYTES, accel: str = "numpy"):
         if not self.supports(kernel):
             raise ValueError("SampleKernel needs the kernel's fast path (coupling basis, cylinder spectra)")
+        if accel not in KERNELS:
+            raise ValueError(f"accel must be one of {KERNELS}, not {accel!r}")
+        if accel == "numba" and not numba_available():
+            raise ImportError("accel='numba' needs numba: pip install -e '.[fast]'")
+        self.accel = accel
         self.ker = k = kernel
         self.grid = np.asarray(grid, float)
         self.tol = float(refinement["tolerance"])
@@ -135,6 +288,10 @@ class SampleKernel:
         self._lin_col = np.empty(len(k.k_lin), int)
         self._lin_col[lin_order] = np.arange(len(k.k_lin))
         self._lin_bad = False
+        if k.k_lin:                                  # the numba form's index and factor arrays
+            self._lin_ez = np.ascontiguousarray(np.atleast_1d(k.lin_e)[self._lin_zero], dtype=np.int64)
+            self._lin_eg = np.ascontiguousarray(np.atleast_1d(k.lin_e)[self._lin_gen], dtype=np.int64)
+            self._lin_fg = np.ascontiguousarray(np.atleast_1d(k.lin_fac)[self._lin_gen], dtype=float)
         lin_checks = [k.k_lin[j] for j in lin_order]
         for kind, idx in (("lin", lin_checks), ("mean", k.k_mean), ("cvib", k.k_cvib), ("power", k.k_power),
                           ("angle", k.k_angle)):
@@ -173,7 +330,7 @@ class SampleKernel:
 
     def _point_bytes(self, throws) -> int:
         O, ne, nq = self.O, self.ne, self.nq
-        per = O * 32 * (ne + nq - 1) + O * (32 + 8 * (2 + len(self.cvib) + len(self.ker.k_power)))
+        per = O * 32 * (ne + nq - 1) + O * (32 + 8 * (3 + len(self.cvib) + len(self.ker.k_power)))
         if self.full:
             per += O * (2 * ne + 2 * nq) * 16
         per += len(throws) * O * (ne + nq) * 16
@@ -216,13 +373,16 @@ class SampleKernel:
         out["gram"] = np.stack([a.real ** 2 + a.imag ** 2, q.real, q.imag, b.real ** 2 + b.imag ** 2], axis=2)
         for q, (chk, e, TKW, fref, ex) in enumerate(self.cvib):
             out[("cvlim", q)] = methods.coupling_permissible_vibratory_torque(TKW, w / (2 * np.pi), fref, ex)
+        # the power checks' 0.5 ω Im z (the coupling's: 0.5 ω, its Im z is per sample)
+        out["hw"] = 0.5 * w
         for q, pe in enumerate(k.power_e):
             if pe == k.cpos:
                 continue
             if k._zlin:
-                out[("zi", q)] = k._z0[pe].imag + w * k._zc[pe]
+                zi = k._z0[pe].imag + w * k._zc[pe]
             else:
-                out[("zi", q)] = k._z(pr["w"])[..., pe].imag.T
+                zi = k._z(pr["w"])[..., pe].imag.T
+            out[("hwz", q)] = out["hw"] * zi
         return out
 
     def _angle_cols(self, X):
@@ -358,13 +518,14 @@ class SampleKernel:
                 "kap": np.array([np.nan if c.kappa is None else float(c.kappa) for c in cases], float),
                 "load": np.array([float(c.load) for c in cases])}
 
-    def utilisations(self, x, cidx, tab):
+    def utilisations(self, x, cidx, tab, out=None):
         """Utilisation of every check (N, n_checks) of items: speed ``x[i]`` of case ``cidx[i]``
-        (columns in the internal order: check ``_perm[j]`` in column ``j``)."""
+        (columns in the internal order: check ``_perm[j]`` in column ``j``; into ``out`` if given)."""
         x = np.asarray(x, float)
         cidx = np.asarray(cidx, int)
         N = x.size
-        out = np.empty((N, self.nchk))
+        if out is None:
+            out = np.empty((N, self.nchk))
         if N == 0:
             return out
         gram = tab["gram"][cidx]
@@ -385,7 +546,7 @@ class SampleKernel:
             return np.take(v[0], p, axis=0)
         return np.take(v.reshape((-1,) + v.shape[2:]), li * v.shape[1] + p, axis=0)
 
-    def _checks(self, n, p, li, Tsyn, av_cvib, xpow2, w, kcs, kc1, kap, ang):
+    def _checks(self, n, p, li, Tsyn, av_cvib, xpow2, kcs, kc1, kap, ang):
         """Utilisations ``(n, n_checks)`` of every check from the items' synthesised element
         torques ``Tsyn`` (n, ne), per-order coupling amplitudes ``av_cvib``, squared power-element
         deflections ``xpow2`` and synthesised angles ``ang`` (the checks of GearKernel._items)."""
@@ -397,6 +558,12 @@ class SampleKernel:
             # vibratory-only checks (no mean-torque term): u = T_syn · fac/(|div| L), one product
             z, g = self._lin_zero, self._lin_gen
             ul = u[:, a:b]
+            if self.accel == "numba":
+                lt = self.lt
+                _lin_numba()(Tsyn, li.astype(np.int64, copy=False), p.astype(np.int64, copy=False),
+                             self._lin_ez, lt["linw"], self._lin_eg, self._lin_fg, lt["linpre_g"],
+                             lt["linden_g"], u, a)
+                z = g = np.zeros(0, int)                                      # done
             if z.size:
                 np.multiply(Tsyn[:, k.lin_e[z]], self._lg("linw", li, p), out=ul[:, :z.size])
             if g.size:
@@ -421,8 +588,12 @@ class SampleKernel:
             u[:, self._col[chk]] = _util(av[rows, j], lim[rows, j])
         for q, chk in enumerate(k.k_power):
             pe = k.power_e[q]
-            zi = kcs[:, None] * kc1 * kap[:, None] if pe == self.cpos else A[("zi", q)][p]
-            u[:, self._col[chk]] = _util((0.5 * w * zi * xpow2[q]).sum(axis=1), k.power_L[q])
+            if pe == self.cpos:
+                hwz = A["hw"][p] * (kcs[:, None] * kc1 * kap[:, None])
+            else:
+                hwz = A[("hwz", q)][p]                                        # 0.5 ω Im z, stored
+            hwz *= xpow2[q]
+            u[:, self._col[chk]] = _util(hwz.sum(axis=1), k.power_L[q])
         if k.k_angle:
             a, b = self._span["angle"]
             u[:, a:b] = _util(ang, k.angle_L)
@@ -437,23 +608,28 @@ class SampleKernel:
         k = self.ker
         A = self.arr
         n, O, ne = p.size, self.O, self.ne
-        # items sorted by (number of items at their stored speed, speed): the items of a speed are
-        # contiguous, the speeds with equal counts too (one product for several speeds)
-        o1 = np.argsort(p, kind="stable")
-        ps = p[o1]
-        starts = np.flatnonzero(np.r_[True, ps[1:] != ps[:-1]])
-        cnt = np.diff(np.r_[starts, n])
-        po = np.argsort(cnt, kind="stable")                                   # speeds by count
-        cs = cnt[po]
-        first = np.r_[0, np.cumsum(cs)[:-1]]
-        order = o1[np.repeat(starts[po] - first, cs) + np.arange(n)]
-        p, c = p[order], c[order]
-        up = p[first]                                                         # the stored speeds
+        jit = self.accel == "numba"
+        if jit:
+            # items by stored speed: the items of a speed reuse its stored rows from the cache
+            order = np.argsort(p, kind="stable")
+            p, c = p[order], c[order]
+        else:
+            # items sorted by (number of items at their stored speed, speed): the items of a speed
+            # are contiguous, the speeds with equal counts too (one product for several speeds)
+            o1 = np.argsort(p, kind="stable")
+            ps = p[o1]
+            starts = np.flatnonzero(np.r_[True, ps[1:] != ps[:-1]])
+            cnt = np.diff(np.r_[starts, n])
+            po = np.argsort(cnt, kind="stable")                               # speeds by count
+            cs = cnt[po]
+            first = np.r_[0, np.cumsum(cs)[:-1]]
+            order = o1[np.repeat(starts[po] - first, cs) + np.arange(n)]
+            p, c = p[order], c[order]
+            up = p[first]                                                     # the stored speeds
         li = lpos[c]
         kov = tab["kap"][c]
         kap = np.where(np.isnan(kov), self._lg("K", li, p), kov)                    # (n,)
         kcs = tab["k_cs"][c]
-        w = A["w"][p]
         kc1 = A["kc1"][p]
         sc = kcs * (1.0 + 1j * kap)                                           # k_c(ω)(1 + iκ) = sc k_c1(ω)
         D = sc[:, None] * kc1
@@ -463,17 +639,50 @@ class SampleKernel:
         beta = D * A["Ac"][p]
         beta /= den                                                           # α = F β
         F2 = self._lg("F2", li, p)
+        Tsyn = np.zeros((n, ne))                                              # unread elements: 0
+        gel, nsq, nge = self._gel, self._nsq, len(self._gel)
+        pw_cols = [nsq + q for q in range(len(k.power_e))]
+        cv_cols = [None if k.pos[e] == self.cpos else gel.index(k.pos[e]) for (_, e, _, _, _) in self.cvib]
+        gram = A["gram"]
+        if jit:
+            cvc = np.array([col for col in cv_cols if col is not None], dtype=np.int64)
+            sm = np.empty((n, nsq))
+            xp = np.empty((len(pw_cols), n, O))
+            av = np.empty((cvc.size, n, O))
+            _gram_numba()(gram, p.astype(np.int64, copy=False), F2, beta, nsq, cvc, sm, xp, av)
+            Tsyn[:, gel] = sm[:, :nge]
+            ang = sm[:, nge:]
+            xpow2 = list(xp)
+            it = iter(av)
+            av_cvib = [None if col is None else next(it) for col in cv_cols]
+        else:
+            ang, xpow2, av_cvib = self._gram_numpy(p, up, cs, first, F2, beta, Tsyn, pw_cols, cv_cols)
+        if self.cpos is not None:
+            # the coupling's own torque |X_c k_c(1 + iκ)|, X_c = F A_c/(1 + Δ g_c)
+            Tc = self._lg("FAkc", li, p) * (np.abs(sc) * abs(k.arm[self.cpos]))[:, None]
+            Tc /= np.abs(den)                                                 # (n, O)
+            Tsyn[:, self.cpos] = Tc.sum(axis=1)
+        av_cvib = [Tc if v is None else v for v in av_cvib]
+        u = self._checks(n, p, li, Tsyn, av_cvib, xpow2, kcs, kc1, kap, ang)
+        out = np.empty_like(u)
+        out[order] = u
+        return out
+
+    def _gram_numpy(self, p, up, cs, first, F2, beta, Tsyn, pw_cols, cv_cols):
+        """The Gram stage in numpy (the reference): items sorted by stored speed (``up``: the
+        speeds, ``cs`` their item counts, ``first`` their first item), one matrix product per
+        stored speed and order for all its items; fills ``Tsyn``'s Gram elements and returns the
+        angles, the power elements' squared deflections and the vibratory-torque amplitudes."""
+        A = self.arr
+        n, O = p.size, self.O
         coef = np.empty((n, O, 4))
         np.multiply(F2, -2.0 * beta.real, out=coef[..., 1])
         np.multiply(F2, 2.0 * beta.imag, out=coef[..., 2])
         coef[..., 0] = F2
         np.multiply(F2, beta.real ** 2 + beta.imag ** 2, out=coef[..., 3])
-        Tsyn = np.zeros((n, ne))                                              # unread elements: 0
-        ang = np.empty((n, self.n_angle))
         gel, nsq, nge = self._gel, self._nsq, len(self._gel)
-        pw_cols = [nsq + q for q in range(len(k.power_e))]
+        SM = np.empty((n, nsq))                                               # the order sums
         xpow2 = [np.empty((n, O)) for _ in pw_cols]
-        cv_cols = [None if k.pos[e] == self.cpos else gel.index(k.pos[e]) for (_, e, _, _, _) in self.cvib]
         av_cvib = [None if col is None else np.empty((n, O)) for col in cv_cols]
         gram = A["gram"]
         bounds = np.flatnonzero(np.r_[True, cs[1:] != cs[:-1], True])         # runs of equal counts
@@ -483,32 +692,29 @@ class SampleKernel:
             for a in range(g0, g1, step):
                 G = min(step, g1 - a)
                 r0, r1 = first[a], first[a] + G * m                           # its items
-                cf = np.ascontiguousarray(coef[r0:r1].reshape(G, m, O, 4).transpose(0, 2, 1, 3))
-                out = np.matmul(cf, gram[up[a:a + G]])                        # (G, O, m, ncol)
-                for q, col in enumerate(pw_cols):
-                    xpow2[q][r0:r1] = np.maximum(out[..., col], 0.0).transpose(0, 2, 1).reshape(-1, O)
+                # (G, O, m, 4) view: the inner (m, 4) matrices have a row stride (no copy needed)
+                cf = coef[r0:r1].reshape(G, m, O, 4).transpose(0, 2, 1, 3)
+                u0 = up[a]
+                # the stored rows of the G speeds: a view where they are consecutive in the store
+                # (the initial grid, runs of refinement speeds), else a gathered copy
+                gs = gram[u0:u0 + G] if up[a + G - 1] - u0 == G - 1 else gram[up[a:a + G]]
+                out = np.matmul(cf, gs)                                       # (G, O, m, ncol)
+                for q, col in enumerate(pw_cols):                             # (G, O, m) into (G, m, O)
+                    np.maximum(out[..., col], 0.0, out=xpow2[q][r0:r1].reshape(G, m, O).transpose(0, 2, 1))
                 amp = out                       # the power columns were taken: one contiguous root
                 with np.errstate(invalid="ignore"):
                     np.sqrt(amp, out=amp)
-                sm = amp.sum(axis=1)[..., :nsq]                               # (G, m, nsq)
+                sm = SM[r0:r1].reshape(G, m, nsq)
+                np.sum(amp[..., :nsq], axis=1, out=sm)                        # over the orders
                 if np.isnan(sm).any():                                        # rounding below 0
-                    amp = np.sqrt(np.maximum(np.matmul(cf, gram[up[a:a + G]])[..., :nsq], 0.0))
-                    sm = amp.sum(axis=1)
-                sm = sm.reshape(-1, nsq)
-                Tsyn[r0:r1, gel] = sm[:, :nge]
-                ang[r0:r1] = sm[:, nge:]
+                    amp = np.sqrt(np.maximum(np.matmul(cf, gs)[..., :nsq], 0.0))
+                    np.sum(amp, axis=1, out=sm)
                 for q, col in enumerate(cv_cols):
                     if col is not None:
                         av_cvib[q][r0:r1] = amp[..., col].transpose(0, 2, 1).reshape(-1, O)
-        if self.cpos is not None:
-            # the coupling's own torque |X_c k_c(1 + iκ)|, X_c = F A_c/(1 + Δ g_c)
-            Tc = self._lg("FAkc", li, p) * (np.abs(sc) * abs(k.arm[self.cpos]))[:, None]
-            Tc /= np.abs(den)                                                 # (n, O)
-            Tsyn[:, self.cpos] = Tc.sum(axis=1)
-        av_cvib = [Tc if v is None else v for v in av_cvib]
-        u = np.empty((n, self.nchk))
-        u[order] = self._checks(n, p, li, Tsyn, av_cvib, xpow2, w, kcs, kc1, kap, ang)
-        return u
+        Tsyn[:, gel] = SM[:, :nge]
+        ang = SM[:, nge:]
+        return ang, xpow2, av_cvib
 
     def _items(self, p, c, lpos, tab):
         """:meth:`utilisations` of items at store points ``p`` of cases ``c`` (n_checks, n)."""
@@ -583,23 +789,28 @@ class SampleKernel:
             ang = np.abs(xa).sum(axis=1) if sum_syn else k._synth(np.transpose(xa, (1, 0, 2)))
         else:
             ang = None
-        return self._checks(n, p, li, Tsyn, list(aC) if cv else [], xpow2, w, kcs, kc1, kap, ang)
+        return self._checks(n, p, li, Tsyn, list(aC) if cv else [], xpow2, kcs, kc1, kap, ang)
 
     # ------------------------------------------------------------------ refinement
-    def maxima(self, cases, chunk: int = CHUNK_CASES):
+    def maxima(self, cases, chunk: int = CHUNK_CASES, speeds: bool = False):
         """Largest utilisation of every check over each case's refined speeds, ``(C, n_checks)``
-        (non-finite utilisations count as inf), and the number of refined speeds per case."""
+        (non-finite utilisations count as inf), and the number of refined speeds per case
+        (``speeds``: and a list of each case's refined speeds, sorted — the rule's decisions)."""
         from threadpoolctl import threadpool_limits
         cases = list(cases)
         C = len(cases)
         out = np.empty((C, self.nchk))
         npts = np.zeros(C, dtype=int)
+        S = []
         with threadpool_limits(1):          # small products: BLAS threads would only spin
             for a in range(0, C, chunk):
                 part = cases[a:a + chunk]
-                r, npts[a:a + len(part)] = self._refine(part)
+                r, npts[a:a + len(part)], (s, cid) = self._refine(part)
                 out[a:a + len(part), self._perm] = r
-        return out, npts
+                if speeds:
+                    o = np.lexsort((s, cid))
+                    S += np.split(s[o], np.cumsum(np.bincount(cid, minlength=len(part)))[:-1])
+        return (out, npts, S) if speeds else (out, npts)
 
     def _refine(self, cases):
         """:func:`~torsionlab.assessment.core._refine_sets` over ``cases`` on one pool of points.
@@ -627,7 +838,7 @@ class SampleKernel:
         first = np.arange(C) * S0
         left[first] = -1
         right[first + S0 - 1] = -1
-        U[:n] = u0 = self.utilisations(s[:n], cid[:n], tab)
+        u0 = self.utilisations(s[:n], cid[:n], tab, out=U[:n])
         umax, res = _seg_max(u0, first)                                      # (C, nchk) each
         del u0
         npts = np.full(C, S0)
@@ -647,15 +858,18 @@ class SampleKernel:
             prev, ok_prev = umax.copy(), ok
             t = test[active[cid[test]]]
             t = t[(left[t] >= 0) & (right[t] >= 0)]
-            ct = cid[t]
-            ut = U[t]
             thr = np.where(ok, self.frac * umax, np.nan)                      # no candidate where not ok
-            with np.errstate(invalid="ignore"):
-                m = ut >= U[left[t]]
-                m &= ut >= U[right[t]]
-                m &= ut >= thr[ct]
-            m = m.any(axis=1)
-            cand = t[m]
+            # a candidate: u >= left, u >= right and u >= thr in some check, i.e. u >= their
+            # maximum (a NaN among them, as the NaN threshold, fails both forms)
+            if self.accel == "numba":
+                cand = t[_peaks_numba()(U, t, left, right, cid, thr)]
+            else:
+                bar = U[left[t]]
+                np.maximum(bar, U[right[t]], out=bar)
+                np.maximum(bar, thr[cid[t]], out=bar)
+                with np.errstate(invalid="ignore"):
+                    m = (U[t] >= bar).any(axis=1)
+                cand = t[m]
             # the two midpoints of each candidate (an interval by its left end), rounded to 1e-9
             mk = np.zeros(n, bool)
             mk[left[cand]] = True
@@ -665,8 +879,11 @@ class SampleKernel:
             x = np.round(0.5 * (s[ga] + s[gb]), 9)
             keep = (x != s[ga]) & (x != s[gb])                                 # not already a speed
             ga, gb, x = ga[keep], gb[keep], x[keep]
+            nc = cid[ga]
+            o = np.argsort(nc, kind="stable")                                 # new points by case
+            ga, gb, x, nc = ga[o], gb[o], x[o], nc[o]
             has = np.zeros(C, bool)
-            has[cid[ga]] = True
+            has[nc] = True
             active &= has
             if not active.any():
                 break
@@ -679,18 +896,14 @@ class SampleKernel:
                 U2[:n] = U[:n]
                 U = U2
             new = np.arange(n, n + M)
-            nc = cid[ga]
             s[new], cid[new], left[new], right[new] = x, nc, ga, gb
             right[ga] = new
             left[gb] = new
-            un = self.utilisations(x, nc, tab)
-            U[new] = un
+            un = self.utilisations(x, nc, tab, out=U[n:n + M])
             n += M
-            o = np.argsort(nc, kind="stable")
-            nco = nc[o]
-            st = np.flatnonzero(np.r_[True, nco[1:] != nco[:-1]])
-            cs = nco[st]
-            m1, m2 = _seg_max(un[o], st)
+            st = np.flatnonzero(np.r_[True, nc[1:] != nc[:-1]])
+            cs = nc[st]
+            m1, m2 = _seg_max(un, st)
             umax[cs] = np.maximum(umax[cs], m1)
             res[cs] = np.maximum(res[cs], m2)
             npts += np.bincount(nc, minlength=C)
@@ -699,4 +912,4 @@ class SampleKernel:
             mk[ga] = True
             mk[gb] = True
             test = np.flatnonzero(mk)
-        return res, npts
+        return res, npts, (s[:n], cid[:n])
