@@ -410,6 +410,11 @@ KERNEL_PRELOAD = ("numpy", "pandas", "scipy.linalg", "matplotlib.pyplot", "torsi
 #: loaded, which is what makes the reuse worthwhile), no open figures.
 _KERNEL_RESET = ("get_ipython().reset(new_session=True)\n"
                  "import matplotlib.pyplot as __plt; __plt.close('all'); del __plt")
+#: Run once in each worker kernel after the preload imports: the objects they created (modules,
+#: functions, classes: ~10^6 of them) move to the permanent generation, so the cyclic garbage
+#: collector no longer traverses them in every full collection while the notebooks run (nothing
+#: else changes: objects are still freed by reference counting, later garbage is still collected).
+_KERNEL_FREEZE = "import gc as __gc; __gc.collect(); __gc.freeze(); del __gc\n"
 _KERNELS: dict = {}   # per worker process: cwd -> started kernel manager
 
 
@@ -449,7 +454,7 @@ def _worker_kernel(cwd: str):
     with os.fdopen(fd, "ab", buffering=0) as fh:
         km.start_kernel(cwd=cwd, stderr=fh)
     km._tl_log = log
-    _kernel_run(km, "import " + ", ".join(KERNEL_PRELOAD) + "\n" + _KERNEL_RESET)
+    _kernel_run(km, "import " + ", ".join(KERNEL_PRELOAD) + "\n" + _KERNEL_FREEZE + _KERNEL_RESET)
     _KERNELS[cwd] = km
 
     def _shutdown(km=km, log=log):
