@@ -83,7 +83,7 @@ if "jsonschema" not in sys.modules:
     sys.modules.setdefault("rfc3987_syntax", None)
 
 __all__ = ["ReportError", "NotebookFailed", "discover_notebooks", "check_gear",
-           "notebook_parameters", "build_report", "export_html", "print_pdf",
+           "notebook_parameters", "build_report", "export_html", "print_pdf", "Chromium",
            "collect_paper_figures", "PAPER_FIGURES", "NOTEBOOK_GLOB"]
 
 #: Which files in a notebooks folder are report notebooks.
@@ -655,53 +655,251 @@ def find_chromium() -> str | None:
     return None
 
 
+#: Chromium's command line (headless, offline, no profile state). No --allow-file-access-from-files:
+#: no page script reads local files.
+_CHROMIUM_FLAGS = ("--headless", "--disable-gpu", "--disable-background-networking",
+                   "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
+                   "--disable-extensions", "--disable-default-apps", "--mute-audio",
+                   "--run-all-compositor-stages-before-draw")
+#: Virtual time [ms] given to the loaded page before it is printed (as ``--virtual-time-budget``:
+#: timers fire at once, so this costs no wall time on a page that is idle after loading).
+PDF_VIRTUAL_TIME_BUDGET_MS = 30000
+#: ``Page.printToPDF`` with exactly the parameters of ``chromium --headless --print-to-pdf
+#: --no-pdf-header-footer`` (components/headless/command_handler/headless_command.js): the
+#: same PDF as the command line printed.
+_PRINT_PARAMS = {"displayHeaderFooter": False, "generateTaggedPDF": True, "printBackground": True,
+                 "preferCSSPageSize": True}
+
+
+class Chromium:
+    """A headless Chromium driven over the DevTools protocol on a pipe (``--remote-debugging-pipe``).
+
+    Started ahead (:meth:`start`, e.g. while the last notebook still runs) and its page prepared
+    (:meth:`prepare`), so that printing the report (:meth:`print_pdf`) pays neither the browser's
+    start-up nor its exit. It prints exactly as ``chromium --headless --print-to-pdf
+    --no-pdf-header-footer --virtual-time-budget=30000`` does: a fresh browser context, the page
+    loaded to its ``load`` event, the virtual-time budget, then ``Page.printToPDF`` with the
+    command line's parameters (:data:`_PRINT_PARAMS`).
+
+    The browser runs in its own process group (killed as a whole by :meth:`close`), dies with
+    this process, and has its own temporary profile.
+    """
+
+    def __init__(self, exe: str | None = None):
+        self.exe = exe or find_chromium()
+        if self.exe is None:
+            raise ReportError("chromium not found (run `make setup`); needed for the PDF")
+        self._profile = tempfile.mkdtemp(prefix="tl-chromium-")
+        self._proc = None
+        self._lock = None
+        self._cond = None
+        self._replies: dict[int, dict] = {}
+        self._events: list[dict] = []
+        self._next_id = 0
+        self._eof = False
+        self._session = None
+        self._target = None
+
+    # -- process and pipe
+    def start(self) -> "Chromium":
+        """Start the browser (returns at once; the protocol is read by a background thread)."""
+        import threading
+        if self._proc is not None:
+            return self
+        cmd = [self.exe, *_CHROMIUM_FLAGS, f"--user-data-dir={self._profile}",
+               "--remote-debugging-pipe"]
+        if hasattr(os, "geteuid") and os.geteuid() == 0:
+            cmd.insert(1, "--no-sandbox")
+        env = dict(os.environ, HOME=self._profile, XDG_CONFIG_HOME=self._profile,
+                   XDG_CACHE_HOME=self._profile)
+        to_chrome_r, self._w = os.pipe()      # commands: Chromium reads its fd 3
+        self._r, from_chrome_w = os.pipe()    # replies and events: Chromium writes its fd 4
+        die = lifecycle.preexec_die_with_parent()
+
+        def preexec():  # the pipe ends onto fds 3 and 4 (via fds >= 10: they may be 3 or 4)
+            import fcntl
+            r, w = fcntl.fcntl(to_chrome_r, fcntl.F_DUPFD, 10), fcntl.fcntl(from_chrome_w, fcntl.F_DUPFD, 10)
+            os.dup2(r, 3)
+            os.dup2(w, 4)
+            die()
+        try:
+            # close_fds=False keeps the fds 3 and 4 made in preexec (dup2: inheritable); every
+            # other fd of this process is non-inheritable (PEP 446) and does not reach Chromium
+            self._proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                          stderr=subprocess.PIPE, env=env, start_new_session=True,
+                                          preexec_fn=preexec, close_fds=False)
+        finally:
+            os.close(to_chrome_r)
+            os.close(from_chrome_w)
+        self._lock = threading.Lock()
+        self._cond = threading.Condition(self._lock)
+        self._stderr: list[bytes] = []
+        threading.Thread(target=self._read, daemon=True).start()
+        threading.Thread(target=lambda: self._stderr.extend(self._proc.stderr), daemon=True).start()
+        return self
+
+    def _read(self) -> None:
+        buf = b""
+        while True:
+            try:
+                chunk = os.read(self._r, 1 << 20)
+            except OSError:
+                chunk = b""
+            if not chunk:
+                with self._cond:
+                    self._eof = True
+                    self._cond.notify_all()
+                return
+            buf += chunk
+            if b"\0" not in chunk:
+                continue
+            *msgs, buf = buf.split(b"\0")
+            with self._cond:
+                for raw in msgs:
+                    m = json.loads(raw)
+                    if "id" in m:
+                        self._replies[m["id"]] = m
+                    else:
+                        self._events.append(m)
+                self._cond.notify_all()
+
+    def _send(self, method: str, params: dict | None = None, session: str | None = None) -> int:
+        with self._lock:
+            self._next_id += 1
+            i = self._next_id
+        msg = {"id": i, "method": method, "params": params or {}}
+        if session:
+            msg["sessionId"] = session
+        data = json.dumps(msg).encode() + b"\0"
+        while data:
+            data = data[os.write(self._w, data):]
+        return i
+
+    def _wait(self, pred: Callable[[], Any], deadline: float, what: str):
+        with self._cond:
+            while True:
+                got = pred()
+                if got is not None:
+                    return got
+                if self._eof:
+                    tail = " ".join(b"".join(self._stderr).decode(errors="replace").strip()
+                                    .splitlines()[-2:])[:300]
+                    raise ReportError(f"chromium exited while {what}: {tail}")
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise TimeoutError(what)
+                self._cond.wait(min(left, 1.0))
+
+    def _reply(self, i: int, deadline: float, what: str) -> dict:
+        m = self._wait(lambda: self._replies.pop(i, None), deadline, what)
+        if "error" in m:
+            raise ReportError(f"chromium: {what} failed: {m['error'].get('message', m['error'])}")
+        return m.get("result", {})
+
+    def _call(self, method: str, params: dict | None = None, session: str | None = None,
+              deadline: float | None = None) -> dict:
+        deadline = time.monotonic() + 60.0 if deadline is None else deadline
+        return self._reply(self._send(method, params, session), deadline, method)
+
+    def _event(self, pred: Callable[[dict], bool], deadline: float, what: str) -> dict:
+        def find():
+            for k, m in enumerate(self._events):
+                if pred(m):
+                    return self._events.pop(k)
+            return None
+        return self._wait(find, deadline, what)
+
+    # -- printing
+    def prepare(self, timeout: float = 60.0) -> "Chromium":
+        """Start the browser if needed and open the page that will print (a fresh browser context
+        with one ``about:blank`` target, as the command line's ``--print-to-pdf`` does)."""
+        self.start()
+        if self._session is None:
+            deadline = time.monotonic() + timeout
+            ctx = self._call("Target.createBrowserContext", deadline=deadline)["browserContextId"]
+            self._target = self._call("Target.createTarget", {"url": "about:blank",
+                                                              "browserContextId": ctx},
+                                      deadline=deadline)["targetId"]
+            self._session = self._call("Target.attachToTarget", {"targetId": self._target,
+                                                                 "flatten": True},
+                                       deadline=deadline)["sessionId"]
+            self._call("Page.enable", session=self._session, deadline=deadline)
+            self._call("Page.setLifecycleEventsEnabled", {"enabled": True}, session=self._session,
+                       deadline=deadline)
+        return self
+
+    def print_pdf(self, html: Path, pdf: Path, timeout: float = 120.0,
+                  during: Callable[[], None] | None = None) -> None:
+        """Load ``html`` in the prepared page and print it to ``pdf`` (see :func:`print_pdf`)."""
+        import base64
+        t0 = time.monotonic()
+        deadline = t0 + timeout
+        try:
+            self.prepare(timeout)
+            sid = self._session
+            nav = self._call("Page.navigate", {"url": Path(html).resolve().as_uri()}, session=sid,
+                             deadline=deadline)
+            if nav.get("errorText"):
+                raise ReportError(f"chromium cannot load the page: {nav['errorText']}",
+                                  source=str(html))
+            loader = nav.get("loaderId")
+            if during is not None:
+                during()
+            self._event(lambda m: m.get("method") == "Page.lifecycleEvent"
+                        and m["params"].get("name") == "load"
+                        and m["params"].get("loaderId") == loader, deadline, "loading the page")
+            self._call("Emulation.setVirtualTimePolicy",
+                       {"budget": PDF_VIRTUAL_TIME_BUDGET_MS, "maxVirtualTimeTaskStarvationCount": 9999,
+                        "policy": "pauseIfNetworkFetchesPending"}, session=sid, deadline=deadline)
+            self._event(lambda m: m.get("method") == "Emulation.virtualTimeBudgetExpired"
+                        and m.get("sessionId") == sid, deadline, "running the page")
+            data = base64.b64decode(self._call("Page.printToPDF", dict(_PRINT_PARAMS), session=sid,
+                                               deadline=deadline)["data"])
+        except TimeoutError:
+            self.close()
+            raise ReportError(f"chromium did not finish printing within {timeout:.0f} s",
+                              source=str(html)) from None
+        except BaseException:
+            self.close()
+            raise
+        if not data:
+            raise ReportError("chromium failed to print the PDF (empty output)", source=str(html))
+        Path(pdf).write_bytes(data)
+
+    def close(self) -> None:
+        """Stop the browser (its whole process group) and remove its profile."""
+        if self._proc is not None:
+            with contextlib.suppress(OSError):
+                os.close(self._w)
+            lifecycle.kill_process_group(self._proc)
+            with contextlib.suppress(OSError):
+                os.close(self._r)
+            self._proc = None
+        shutil.rmtree(self._profile, ignore_errors=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
 def print_pdf(html: Path, pdf: Path, timeout: float = 120.0,
-              during: Callable[[], None] | None = None) -> None:
+              during: Callable[[], None] | None = None, browser: Chromium | None = None) -> None:
     """Print ``html`` to ``pdf`` with headless Chromium, offline, A4 (from the page CSS).
 
     ``during``: called in this process while Chromium prints (an exception in it stops
-    Chromium and propagates).
+    Chromium and propagates). ``browser``: a :class:`Chromium` started ahead (it is closed
+    afterwards); default: one started here.
 
     Raises
     ------
     ReportError
         If Chromium is missing, fails or writes no PDF.
     """
-    exe = find_chromium()
-    if exe is None:
-        raise ReportError("chromium not found (run `make setup`); needed for the PDF")
-    with tempfile.TemporaryDirectory(prefix="tl-chromium-") as profile:
-        cmd = [exe, "--headless", "--disable-gpu", "--disable-background-networking",
-               "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
-               "--disable-extensions", "--disable-default-apps", "--mute-audio",
-               f"--user-data-dir={profile}",  # no --allow-file-access-from-files: no page script reads local files
-               "--no-pdf-header-footer", "--run-all-compositor-stages-before-draw",
-               "--virtual-time-budget=30000", f"--print-to-pdf={pdf}", Path(html).resolve().as_uri()]
-        if hasattr(os, "geteuid") and os.geteuid() == 0:
-            cmd.insert(1, "--no-sandbox")
-        env = dict(os.environ, HOME=profile, XDG_CONFIG_HOME=profile, XDG_CACHE_HOME=profile)
-        # its own process group (killed as a whole on timeout or interrupt), dying with the build
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                env=env, start_new_session=True,
-                                preexec_fn=lifecycle.preexec_die_with_parent())
-        try:
-            t0 = time.monotonic()
-            if during is not None:
-                during()
-            stdout, stderr = proc.communicate(timeout=max(1.0, timeout - (time.monotonic() - t0)))
-        except subprocess.TimeoutExpired:
-            lifecycle.kill_process_group(proc)
-            raise ReportError(f"chromium did not finish printing within {timeout:.0f} s",
-                              source=str(html)) from None
-        except BaseException:
-            lifecycle.kill_process_group(proc)
-            raise
-        lifecycle.kill_process_group(proc)  # helpers it may have left behind
-        out = subprocess.CompletedProcess(cmd, proc.returncode, stdout, stderr)
-    if out.returncode != 0 or not pdf.exists() or pdf.stat().st_size == 0:
-        tail = " ".join((out.stderr or "").strip().splitlines()[-2:])[:300]
-        raise ReportError(f"chromium failed to print the PDF (exit {out.returncode}): {tail}",
-                          source=str(html))
+    browser = browser if browser is not None else Chromium()
+    with browser:
+        browser.print_pdf(html, pdf, timeout=timeout, during=during)
 
 
 def _md_cell(text: str, tags=()):
@@ -879,6 +1077,7 @@ def build_report(gear, model: str | os.PathLike = "data/paper_powertrain.yaml",
         guard.close()
         raise
     pool = None
+    browser: Chromium | None | bool = None   # the PDF's browser, started while the last notebook runs
     try:
         pool = _start_pool(workers, len(notebooks), nb_dir)
         jobs = []
@@ -936,7 +1135,20 @@ def build_report(gear, model: str | os.PathLike = "data/paper_powertrain.yaml",
                 (tmp / "html" / f"{job.stem}.html").write_text(export_html(nb, title),
                                                                 encoding="utf-8")
 
-        _run_jobs(jobs, nb_dir, workers, timeout, say, tmp, target, pool, on_done=read_one)
+        def on_done(job: _Job) -> None:
+            read_one(job)
+            nonlocal browser
+            # the PDF's browser started (and its page opened) as soon as a core is free: while the
+            # last notebook runs, so that its start-up (~1 s) is not on the build's tail
+            if pdf and browser is None and len(jobs) - len(exported) < max(1, workers):
+                browser = Chromium()
+                try:
+                    browser.prepare()
+                except Exception:  # pragma: no cover - print_pdf starts one again and reports
+                    browser.close()
+                    browser = False
+
+        _run_jobs(jobs, nb_dir, workers, timeout, say, tmp, target, pool, on_done=on_done)
         pool = _stop_pool(pool)
         t_nb = time.perf_counter()
 
@@ -965,7 +1177,8 @@ def build_report(gear, model: str | os.PathLike = "data/paper_powertrain.yaml",
         t_html = time.perf_counter()
         say(f"  {target.name} html  report.html  {t_html - t_nb:5.1f} s")
         if pdf:
-            print_pdf(tmp / "report.html", tmp / "report.pdf", during=export_parts)
+            ready, browser = browser or None, None
+            print_pdf(tmp / "report.html", tmp / "report.pdf", during=export_parts, browser=ready)
             say(f"  {target.name} pdf   report.pdf (and the {len(jobs)} notebooks' HTML meanwhile)  "
                 f"{time.perf_counter() - t_html:5.1f} s")
         else:
@@ -1026,6 +1239,8 @@ def build_report(gear, model: str | os.PathLike = "data/paper_powertrain.yaml",
         raise
     finally:
         _stop_pool(pool, kill=True)
+        if browser:
+            browser.close()
         guard.close()
     say(f"report {target.name}: done in {time.perf_counter() - t_start:.1f} s (CPU "
         f"{manifest['timings']['total_cpu_s']:.1f} s) → {_rel(target)}")
