@@ -98,7 +98,11 @@ def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
     canvas = old_canvas if isinstance(old_canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     try:
         fig.dpi = dpi
-        canvas.draw()                      # layout engine + rasterisation, once
+        best = _watch_best_legends(fig)
+        try:
+            canvas.draw()                  # layout engine + rasterisation, once
+        finally:
+            _fix_best_legends(best)
         renderer = canvas.get_renderer()
         bbox = fig.get_tightbbox(renderer).padded(pad_inches)
         buf = np.asarray(canvas.buffer_rgba())
@@ -120,6 +124,48 @@ def _render_png(fig, dpi: int = 150, pad_inches: float = 0.1):
             fig.set_canvas(old_canvas)
     fig.set_layout_engine("none")
     return png.getvalue(), bbox
+
+
+def _watch_best_legends(fig) -> list:
+    """Record where each ``loc="best"`` legend of ``fig`` is placed by the next draw.
+
+    A "best" legend searches its position (the 9 anchored places, scored against every data
+    vertex) at every draw and every tight-box query: for a figure that is drawn for the PNG,
+    measured and drawn again for the SVG, that search runs three or more times. During the PNG's
+    draw each such legend records the anchor code its last search chose (the final draw's);
+    :func:`_fix_best_legends` then fixes the legend at that code, which gives the very position
+    the search found (the search returns the anchored box of the code it picks), so the
+    tight box and the SVG no longer search. The PNG's draw itself is unchanged.
+    """
+    from matplotlib.legend import Legend
+    watched = []
+    for leg in fig.findobj(Legend):
+        if getattr(leg, "_loc", None) != 0 or not getattr(leg, "isaxes", False):
+            continue
+        found = {}
+
+        def search(width, height, renderer, _leg=leg, _found=found, _orig=leg._find_best_position):
+            l, b = _orig(width, height, renderer)
+            from matplotlib.transforms import Bbox
+            box = Bbox.from_bounds(0, 0, width, height)
+            _found.clear()
+            for idx in range(1, len(_leg.codes)):  # the code whose anchored box the search chose
+                x, y = _leg._get_anchored_bbox(idx, box, _leg.get_bbox_to_anchor(), renderer)
+                if x == l and y == b:
+                    _found["code"] = idx
+                    break
+            return l, b
+        leg._find_best_position = search   # instance attribute: this legend only
+        watched.append((leg, found))
+    return watched
+
+
+def _fix_best_legends(watched) -> None:
+    """Undo :func:`_watch_best_legends`; fix each legend at the code its last search chose."""
+    for leg, found in watched:
+        leg.__dict__.pop("_find_best_position", None)
+        if "code" in found:
+            leg._set_loc(found["code"])
 
 
 def save_figure(fig, name: str) -> list[Path]:
