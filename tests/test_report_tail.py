@@ -62,6 +62,12 @@ def test_fixed_best_legends_give_the_same_png_and_svg(monkeypatch):
 
 
 _TOOLS = ("pdftotext", "pdfinfo", "pdfimages", "pdftoppm")
+#: the command line print_pdf ran before the DevTools pipe (its flags, verbatim)
+_PREVIOUS_FLAGS = ("--headless", "--disable-gpu", "--disable-background-networking",
+                   "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
+                   "--disable-extensions", "--disable-default-apps", "--mute-audio",
+                   "--no-pdf-header-footer", "--run-all-compositor-stages-before-draw",
+                   "--virtual-time-budget=30000")
 
 
 @pytest.mark.skipif(sys.platform != "linux", reason="Linux only")
@@ -91,8 +97,7 @@ def test_pdf_of_the_started_browser_equals_the_command_line_print(tmp_path):
     new, old = tmp_path / "new.pdf", tmp_path / "old.pdf"
     pipeline.print_pdf(page, new)
     with tempfile.TemporaryDirectory() as profile:  # the previous path: the command line
-        cmd = [exe, *pipeline._CHROMIUM_FLAGS, f"--user-data-dir={profile}", "--no-pdf-header-footer",
-               f"--virtual-time-budget={pipeline.PDF_VIRTUAL_TIME_BUDGET_MS}", f"--print-to-pdf={old}",
+        cmd = [exe, *_PREVIOUS_FLAGS, f"--user-data-dir={profile}", f"--print-to-pdf={old}",
                page.resolve().as_uri()]
         if hasattr(__import__("os"), "geteuid") and __import__("os").geteuid() == 0:
             cmd.insert(1, "--no-sandbox")

@@ -660,7 +660,9 @@ def find_chromium() -> str | None:
 _CHROMIUM_FLAGS = ("--headless", "--disable-gpu", "--disable-background-networking",
                    "--disable-component-update", "--disable-sync", "--no-first-run", "--disable-quic",
                    "--disable-extensions", "--disable-default-apps", "--mute-audio",
-                   "--run-all-compositor-stages-before-draw")
+                   "--run-all-compositor-stages-before-draw",
+                   # no spare renderer kept warm beside the page's own (~1 s CPU of start-up)
+                   "--disable-features=SpareRendererForSitePerProcess")
 #: Virtual time [ms] given to the loaded page before it is printed (as ``--virtual-time-budget``:
 #: timers fire at once, so this costs no wall time on a page that is idle after loading).
 PDF_VIRTUAL_TIME_BUDGET_MS = 30000
