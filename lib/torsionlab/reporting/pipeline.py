@@ -868,11 +868,32 @@ class Chromium:
             raise ReportError("chromium failed to print the PDF (empty output)", source=str(html))
         Path(pdf).write_bytes(data)
 
+    #: CPU time [s] of the browser's helper processes (renderers, GPU, network, zygotes), read
+    #: from ``/proc`` just before :meth:`close` killed them: killed with the browser, they are
+    #: not reaped by this process, so ``RUSAGE_CHILDREN`` holds the browser process only.
+    helper_cpu_seconds = 0.0
+
+    def _helper_cpu(self) -> float:
+        total, tck = 0, os.sysconf("SC_CLK_TCK")
+        for name in os.listdir("/proc"):
+            if not name.isdigit() or int(name) == self._proc.pid:
+                continue
+            try:
+                with open(f"/proc/{name}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == self._proc.pid:   # process group: the browser's session
+                total += int(fields[11]) + int(fields[12])
+        return total / tck
+
     def close(self) -> None:
         """Stop the browser (its whole process group) and remove its profile."""
         if self._proc is not None:
             with contextlib.suppress(OSError):
                 os.close(self._w)
+            with contextlib.suppress(Exception):
+                self.helper_cpu_seconds += self._helper_cpu()
             lifecycle.kill_process_group(self._proc)
             with contextlib.suppress(OSError):
                 os.close(self._r)
@@ -1179,13 +1200,16 @@ def build_report(gear, model: str | os.PathLike = "data/paper_powertrain.yaml",
         t_html = time.perf_counter()
         say(f"  {target.name} html  report.html  {t_html - t_nb:5.1f} s")
         if pdf:
-            ready, browser = browser or None, None
+            ready, browser = browser or Chromium(), None
             print_pdf(tmp / "report.html", tmp / "report.pdf", during=export_parts, browser=ready)
+            browser_cpu = ready.helper_cpu_seconds
             say(f"  {target.name} pdf   report.pdf (and the {len(jobs)} notebooks' HTML meanwhile)  "
                 f"{time.perf_counter() - t_html:5.1f} s")
         else:
             export_parts()
         t_pdf = time.perf_counter()
+        if not pdf:
+            browser_cpu = 0.0
 
         manifest = {
             "report": target.name,
@@ -1223,10 +1247,11 @@ def build_report(gear, model: str | os.PathLike = "data/paper_powertrain.yaml",
                         "pdf_s": round(t_pdf - t_html, 2),
                         # CPU: the kernels while they ran the notebooks; this process (HTML,
                         # manifest) with its children that have exited (Chromium; the workers
-                        # and their kernels, stopped before the HTML step)
+                        # and their kernels, stopped before the HTML step), and Chromium's
+                        # helper processes (Chromium.helper_cpu_seconds)
                         "notebooks_cpu_s": round(sum(j.result.get("cpu_seconds") or 0.0
                                                      for j in jobs), 2),
-                        "total_cpu_s": round(_own_cpu(), 2)},
+                        "total_cpu_s": round(_own_cpu() + browser_cpu, 2)},
         }
         manifest["timings"]["total_s"] = round(time.perf_counter() - t_start, 2)
         (tmp / "index.html").write_text(_index_page(info, manifest), encoding="utf-8")
