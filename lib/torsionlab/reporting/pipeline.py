@@ -747,7 +747,9 @@ class Chromium:
                 chunk = os.read(self._r, 1 << 20)
             except OSError:
                 chunk = b""
-            if not chunk:
+            if not chunk:  # Chromium has gone: this thread owns the read end and closes it
+                with contextlib.suppress(OSError):
+                    os.close(self._r)
                 with self._cond:
                     self._eof = True
                     self._cond.notify_all()
@@ -894,9 +896,7 @@ class Chromium:
                 os.close(self._w)
             with contextlib.suppress(Exception):
                 self.helper_cpu_seconds += self._helper_cpu()
-            lifecycle.kill_process_group(self._proc)
-            with contextlib.suppress(OSError):
-                os.close(self._r)
+            lifecycle.kill_process_group(self._proc)   # the reader thread sees EOF, closes its end
             self._proc = None
         shutil.rmtree(self._profile, ignore_errors=True)
 
