@@ -127,3 +127,13 @@ def test_worker_kernel_freeze_moves_the_preloaded_objects_out_of_the_collector()
             + "print(gc.get_freeze_count() > 10000, '__gc' in dir())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["True", "False"]
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="Linux only")
+def test_a_browser_that_exits_fails_with_a_report_error(tmp_path):
+    from torsionlab.reporting import pipeline
+    page = tmp_path / "p.html"
+    page.write_text("<html><body>x</body></html>")
+    with pytest.raises(pipeline.ReportError, match="chromium exited while"):
+        pipeline.print_pdf(page, tmp_path / "p.pdf", timeout=20, browser=pipeline.Chromium("/bin/false"))
+    assert not (tmp_path / "p.pdf").exists()

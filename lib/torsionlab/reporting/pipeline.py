@@ -775,9 +775,18 @@ class Chromium:
         if session:
             msg["sessionId"] = session
         data = json.dumps(msg).encode() + b"\0"
-        while data:
-            data = data[os.write(self._w, data):]
+        try:
+            while data:
+                data = data[os.write(self._w, data):]
+        except OSError:  # EPIPE: the browser has exited
+            raise ReportError(f"chromium exited while {method} was sent: {self._stderr_tail()}") from None
         return i
+
+    def _stderr_tail(self) -> str:
+        if self._proc is not None:
+            with contextlib.suppress(Exception):
+                self._proc.wait(timeout=2.0)
+        return " ".join(b"".join(self._stderr).decode(errors="replace").strip().splitlines()[-2:])[:300]
 
     def _wait(self, pred: Callable[[], Any], deadline: float, what: str):
         with self._cond:
@@ -786,9 +795,7 @@ class Chromium:
                 if got is not None:
                     return got
                 if self._eof:
-                    tail = " ".join(b"".join(self._stderr).decode(errors="replace").strip()
-                                    .splitlines()[-2:])[:300]
-                    raise ReportError(f"chromium exited while {what}: {tail}")
+                    raise ReportError(f"chromium exited while {what}: {self._stderr_tail()}")
                 left = deadline - time.monotonic()
                 if left <= 0:
                     raise TimeoutError(what)
