@@ -48,6 +48,8 @@ SMALL_DOF = 20  # "few points": n − 4 below this
 ASYMPTOTIC_DOF = 1000  # from this many degrees of freedom the Wald intervals are kept
 START_NFEV = 80  # evaluations per start (the best start then continues)
 MAX_START_POINTS = 1500  # multi-start on at most this many points (then polished on all)
+FOLD_NFEV = 40  # evaluations per fold-position start (branch following, jump region)
+FOLD_MIN_FRACTION = 0.5  # a drop after a point with at least this fraction of max(a)
 
 __all__ = ["hb_amplitude_branches", "hb_amplitude_nearest", "hb_fit", "peak_seed",
            "check_resonance_inside"]
@@ -308,6 +310,77 @@ def _jac_phys(p, w_ref, a_ref):
     return T
 
 
+def fold_start(p, k, omega, a, w_ref, a_ref):
+    """A start that puts the model's resonance tip (the end of its upper branch) between
+    points ``k`` and ``k + 1`` (time order), scaled parameters p = (ω₀/ω_ref, μ/ω_ref, β,
+    ln F').
+
+    On the backbone ``Ω² = ω₀² + ¾αa²`` the tip of the forced response sits where the
+    damping limits the amplitude, ``a_tip ≈ F/(2μΩ_tip)``. With ω₀ and F of ``p``, the tip
+    at ``Ω_m = (Ω_k + Ω_{k+1})/2`` [rad/s] with the amplitude ``a_k`` [rad] of the last
+    point before the drop (the largest of the branch up to there) gives
+    ``α = (Ω_m² − ω₀²)/(¾a_k²)`` (hardening above ω₀, softening below) and
+    ``μ = F/(2Ω_m a_k)``. Approximate (the fold is within O(μ) of the tip): the followed
+    fit from it then settles the fold's position.
+    """
+    w0, _, _, F = _to_phys(p, w_ref, a_ref)
+    om = 0.5 * (omega[k] + omega[k + 1])
+    ak = a[k]
+    alpha = (om ** 2 - w0 ** 2) / (0.75 * ak ** 2)
+    mu = F / (2 * om * ak)
+    return np.array([p[0], mu / w_ref, 0.75 * alpha * a_ref ** 2 / w0 ** 2, p[3]])
+
+
+def fold_candidates(a, frac=FOLD_MIN_FRACTION):
+    """Indices k (time order) after which the measured amplitude drops with
+    ``a_k ≥ frac·max(a)``: where a followed upper branch may end (a jump down)."""
+    a = np.asarray(a, float)
+    return np.flatnonzero((a[1:] < a[:-1]) & (a[:-1] >= frac * a.max()))
+
+
+def _fold_search(best, args, lb, ub, loss1):
+    """Start set over the fold position for the branch-followed fit (issue 13).
+
+    With points in a jump region the followed residual is discontinuous wherever the
+    model's fold crosses a point, so a fit started in the cell with the fold on the wrong
+    side of a point stays there (e.g. the drop point of an up-sweep compared with a
+    still-existing upper branch: a log residual ≈ 1.8 for a 6× drop). When the estimate
+    has points in a jump region, a start from :func:`fold_start` is made for every
+    candidate drop (:func:`fold_candidates`), each fitted with the followed residual for
+    ``FOLD_NFEV`` evaluations; the lowest continues (``max_nfev`` 400) and replaces the
+    estimate if its cost is lower. Returns (result, number of starts).
+    """
+    omega, a, w_ref, a_ref, _ = args
+    w0, mu, alpha, F = _to_phys(best.x, w_ref, a_ref)
+    if not np.any(np.sum(np.isfinite(hb_amplitude_branches(omega, w0, mu, alpha, F)),
+                         axis=1) >= 2):
+        return best, 0
+    lo, hi = np.array(lb) + 1e-9, np.array(ub) - 1e-9
+    cand = None
+    ks = fold_candidates(a)
+    for k in ks:
+        x0 = np.clip(fold_start(best.x, int(k), omega, a, w_ref, a_ref), lo, hi)
+        try:
+            r = least_squares(_residual, x0, args=args, bounds=(lb, ub), x_scale="jac",
+                              diff_step=1e-7, max_nfev=FOLD_NFEV, loss=loss1, f_scale=0.05)
+        except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
+            continue
+        if r.status >= 0 and (cand is None or r.cost < cand.cost):
+            cand = r
+    if cand is not None and cand.cost < best.cost:
+        try:
+            r = least_squares(_residual, cand.x, args=args, bounds=(lb, ub), x_scale="jac",
+                              diff_step=1e-7, max_nfev=400, loss=loss1, f_scale=0.05)
+            if r.status >= 0 and r.cost <= cand.cost:
+                cand = r
+        except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
+            pass
+        if cand.status == 0:  # budget spent: a valid trust-region iterate
+            cand.status = 1
+        best = cand
+    return best, len(ks)
+
+
 def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="<data>",
            paper=None, confidence: float = 0.95, branch: str = "nearest",
            intervals: str = "auto") -> IdentificationResult:
@@ -393,6 +466,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
     if args_start is not args:
         best = least_squares(_residual, best.x, args=args, bounds=(lb, ub), x_scale="jac",
                              diff_step=1e-7, max_nfev=200, loss=loss1, f_scale=0.05)
+    n_fold_starts = 0
     if follow:
         args = (omega, a, w_ref, a_ref, True)
         try:
@@ -402,6 +476,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
                 best = rf
         except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
             pass
+        best, n_fold_starts = _fold_search(best, args, lb, ub, loss1)
     r1 = best
     fs = 0.05
     sig = 1.4826 * np.median(np.abs(r1.fun - np.median(r1.fun)))
@@ -555,7 +630,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
                "n_points": n, "dof": dof, "robust_scale": float(sig), "loss": loss_used,
                "nfev": int(res.nfev), "nonlinearity_3alpha_amax2_over_4w0sq": float(nonlin),
                "cost": float(res.cost), "branch": branch,
-               "points_in_jump_region": n_multi,
+               "points_in_jump_region": n_multi, "fold_starts": int(n_fold_starts),
                "alpha_sign_determined": bool(not (ci["alpha"][0] <= 0 <= ci["alpha"][1]))}
     prof_keys = ("omega0", "natural_frequency_hz", "stiffness_Nm_per_rad", "mu",
                  "damping_ratio", "damping_Nms_per_rad", "alpha")
