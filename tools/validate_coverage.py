@@ -3,7 +3,8 @@
 The loop of ``tests/test_identification_statistics.py::test_coverage_per_condition`` (same
 designs, seeds ``10000 + s``, ``hb_fit(..., branch="follow")``) with one JSON line per seed
 (intervals of f0, ζ, α, the interval method, the time per fit), so that a run can be
-stopped and resumed (``--start``) and partial runs combined; ``--summary`` prints seeds,
+stopped and resumed (``--start``) and partial runs combined (``--base 50000``: the
+development seeds, for developing without touching the validation seeds); ``--summary`` prints seeds,
 not identified, coverage with the two-sided binomial p-value against 0.95 and the mean
 interval widths of every JSONL file given.
 
@@ -29,7 +30,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 KEYS = ("natural_frequency_hz", "damping_ratio", "alpha")
 
 
-def run(cond, start, n, out, intervals):
+def run(cond, start, n, out, intervals, base=10_000):
     from test_identification_statistics import W0, _design  # the test's own designs
 
     from torsionlab.identification.compare import noisy_amplitudes
@@ -39,9 +40,9 @@ def run(cond, start, n, out, intervals):
     with open(out, "a") as fh:
         for s in range(start, start + n):
             t = time.perf_counter()
-            rec = {"condition": cond, "seed": 10_000 + s, "intervals": intervals}
+            rec = {"condition": cond, "seed": base + s, "intervals": intervals}
             try:
-                h = hb_fit(w, noisy_amplitudes(a, noise, 10_000 + s), branch="follow",
+                h = hb_fit(w, noisy_amplitudes(a, noise, base + s), branch="follow",
                            intervals=intervals)
                 d = h.to_dict()
                 rec["not_identified"] = sorted(k for k in KEYS if d[k] is None)
@@ -101,11 +102,13 @@ def main(argv=None):
     r.add_argument("--n", type=int, default=2000)
     r.add_argument("--out", required=True)
     r.add_argument("--intervals", default="auto")
+    r.add_argument("--base", type=int, default=10_000,
+                   help="seed offset: 10000 validation (default), 50000 development")
     s = sub.add_parser("summary")
     s.add_argument("files", nargs="+")
     a = ap.parse_args(argv)
     if a.cmd == "run":
-        run(a.condition, a.start, a.n, a.out, a.intervals)
+        run(a.condition, a.start, a.n, a.out, a.intervals, a.base)
     else:
         summary(a.files)
     return 0

@@ -310,25 +310,39 @@ def _jac_phys(p, w_ref, a_ref):
     return T
 
 
-def fold_start(p, k, omega, a, w_ref, a_ref):
-    """A start that puts the model's resonance tip (the end of its upper branch) between
-    points ``k`` and ``k + 1`` (time order), scaled parameters p = (ω₀/ω_ref, μ/ω_ref, β,
-    ln F').
+def tip_to_p(q, w_ref, a_ref):
+    """Tip coordinates → the fit's scaled parameters p = (ω₀/ω_ref, μ/ω_ref, β, ln F').
 
-    On the backbone ``Ω² = ω₀² + ¾αa²`` the tip of the forced response sits where the
-    damping limits the amplitude, ``a_tip ≈ F/(2μΩ_tip)``. With ω₀ and F of ``p``, the tip
-    at ``Ω_m = (Ω_k + Ω_{k+1})/2`` [rad/s] with the amplitude ``a_k`` [rad] of the last
-    point before the drop (the largest of the branch up to there) gives
-    ``α = (Ω_m² − ω₀²)/(¾a_k²)`` (hardening above ω₀, softening below) and
-    ``μ = F/(2Ω_m a_k)``. Approximate (the fold is within O(μ) of the tip): the followed
-    fit from it then settles the fold's position.
+    ``q = (ω₀/ω_ref, Ω_tip/ω_ref, ln(a_tip/a_ref), ln F')``: the resonance tip (the end of
+    the upper branch, up to O(μ)) on the backbone ``Ω_tip² = ω₀² + ¾α a_tip²`` where the
+    damping limits the amplitude, ``a_tip = F/(2μΩ_tip)``; so ``μ = F/(2Ω_tip a_tip)``
+    [1/s] and ``α = (Ω_tip² − ω₀²)/(¾a_tip²)`` [1/(rad²s²)]. In these coordinates the
+    jump's position (which points lie on the upper branch) is nearly one coordinate,
+    Ω_tip, so a fit that must keep the fold between two given points is nearly a
+    box-constrained one; in p the set of parameters with the fold between two points is
+    thin and curved, and a trust-region fit stalls at its edge.
     """
-    w0, _, _, F = _to_phys(p, w_ref, a_ref)
-    om = 0.5 * (omega[k] + omega[k + 1])
-    ak = a[k]
-    alpha = (om ** 2 - w0 ** 2) / (0.75 * ak ** 2)
-    mu = F / (2 * om * ak)
-    return np.array([p[0], mu / w_ref, 0.75 * alpha * a_ref ** 2 / w0 ** 2, p[3]])
+    w0, om = q[0] * w_ref, q[1] * w_ref
+    at = a_ref * math.exp(q[2])
+    F = w_ref ** 2 * a_ref * math.exp(q[3])
+    mu = F / (2 * om * at)
+    alpha = (om ** 2 - w0 ** 2) / (0.75 * at ** 2)
+    return np.array([q[0], mu / w_ref, 0.75 * alpha * a_ref ** 2 / w0 ** 2, q[3]])
+
+
+def p_to_tip(p, w_ref, a_ref):
+    """Inverse of :func:`tip_to_p`: ``u = Ω_tip²`` solves ``u² − ω₀²u − ¾αF²/(4μ²) = 0``
+    (the larger root); None where it has no real root (strong softening)."""
+    w0, mu, alpha, F = _to_phys(p, w_ref, a_ref)
+    disc = w0 ** 4 + 3 * alpha * F ** 2 / (4 * mu ** 2)
+    if not (disc >= 0 and mu > 0):
+        return None
+    u = 0.5 * (w0 ** 2 + math.sqrt(disc))
+    if not u > 0:
+        return None
+    om = math.sqrt(u)
+    at = F / (2 * mu * om)
+    return np.array([p[0], om / w_ref, math.log(at / a_ref), p[3]])
 
 
 def fold_candidates(a, frac=FOLD_MIN_FRACTION):
@@ -338,47 +352,84 @@ def fold_candidates(a, frac=FOLD_MIN_FRACTION):
     return np.flatnonzero((a[1:] < a[:-1]) & (a[:-1] >= frac * a.max()))
 
 
+def _tip_lsq(q0, args, lb, ub, loss, f_scale, max_nfev):
+    """``least_squares`` of the residual in tip coordinates; the result's ``x`` is mapped
+    back to p and ``status`` set to −1 when p leaves the fit's search box."""
+    w_ref, a_ref = args[2], args[3]
+
+    def fun(q):
+        return _residual(tip_to_p(q, w_ref, a_ref), *args)
+    r = least_squares(fun, q0, x_scale="jac", diff_step=1e-7, max_nfev=max_nfev, loss=loss,
+                      f_scale=f_scale)
+    r.x = tip_to_p(r.x, w_ref, a_ref)
+    r.active_mask = np.zeros(4, int)
+    if not (np.all(np.isfinite(r.x)) and np.all(r.x > lb) and np.all(r.x < ub)):
+        r.status = -1
+    elif r.status == 0:  # budget spent: a valid trust-region iterate
+        r.status = 1
+    return r
+
+
 def _fold_search(best, args, lb, ub, loss1):
     """Start set over the fold position for the branch-followed fit (issue 13).
 
     With points in a jump region the followed residual is discontinuous wherever the
-    model's fold crosses a point, so a fit started in the cell with the fold on the wrong
-    side of a point stays there (e.g. the drop point of an up-sweep compared with a
-    still-existing upper branch: a log residual ≈ 1.8 for a 6× drop). When the estimate
-    has points in a jump region, a start from :func:`fold_start` is made for every
-    candidate drop (:func:`fold_candidates`), each fitted with the followed residual for
-    ``FOLD_NFEV`` evaluations; the lowest continues (``max_nfev`` 400) and replaces the
-    estimate if its cost is lower. Returns (result, number of starts).
+    model's fold crosses a point, so a fit started with the fold on the wrong side of a
+    point stays there (e.g. the drop point of an up-sweep compared with a still-existing
+    upper branch: a log residual ≈ 1.8 for a 6× drop), and a fit whose best fold position
+    is just past a point stalls at that edge. When the estimate has points in a jump
+    region, fits in tip coordinates (:func:`tip_to_p`) start from the estimate and from
+    the tip placed between the points of every candidate drop k
+    (:func:`fold_candidates`: ``Ω_tip = (Ω_k + Ω_{k+1})/2``, ``a_tip = a_k``, ω₀ and F of
+    the estimate), ``FOLD_NFEV`` evaluations each; the lowest continues (400 evaluations)
+    and replaces the estimate if its cost is lower. Returns (result, number of starts,
+    whether the fold search ran).
     """
     omega, a, w_ref, a_ref, _ = args
     w0, mu, alpha, F = _to_phys(best.x, w_ref, a_ref)
     if not np.any(np.sum(np.isfinite(hb_amplitude_branches(omega, w0, mu, alpha, F)),
                          axis=1) >= 2):
-        return best, 0
-    lo, hi = np.array(lb) + 1e-9, np.array(ub) - 1e-9
+        return best, 0, False
+    starts = []
+    q_est = p_to_tip(best.x, w_ref, a_ref)
+    if q_est is not None:
+        starts.append(q_est)
+    for k in fold_candidates(a):
+        om = 0.5 * (omega[k] + omega[k + 1])
+        starts.append(np.array([best.x[0], om / w_ref, math.log(a[k] / a_ref), best.x[3]]))
     cand = None
-    ks = fold_candidates(a)
-    for k in ks:
-        x0 = np.clip(fold_start(best.x, int(k), omega, a, w_ref, a_ref), lo, hi)
+    for q0 in starts:
         try:
-            r = least_squares(_residual, x0, args=args, bounds=(lb, ub), x_scale="jac",
-                              diff_step=1e-7, max_nfev=FOLD_NFEV, loss=loss1, f_scale=0.05)
+            r = _tip_lsq(q0, args, lb, ub, loss1, 0.05, FOLD_NFEV)
         except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
             continue
-        if r.status >= 0 and (cand is None or r.cost < cand.cost):
+        if r.status > 0 and (cand is None or r.cost < cand.cost):
             cand = r
-    if cand is not None and cand.cost < best.cost:
+    if cand is not None:
         try:
-            r = least_squares(_residual, cand.x, args=args, bounds=(lb, ub), x_scale="jac",
-                              diff_step=1e-7, max_nfev=400, loss=loss1, f_scale=0.05)
-            if r.status >= 0 and r.cost <= cand.cost:
+            r = _tip_lsq(p_to_tip(cand.x, w_ref, a_ref), args, lb, ub, loss1, 0.05, 400)
+            if r.status > 0 and r.cost <= cand.cost:
                 cand = r
-        except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
+        except (ValueError, np.linalg.LinAlgError, TypeError):  # pragma: no cover
             pass
-        if cand.status == 0:  # budget spent: a valid trust-region iterate
-            cand.status = 1
-        best = cand
-    return best, len(ks)
+        if cand.cost < best.cost:
+            best = cand
+    return best, len(starts), True
+
+
+def _tip_polish(r, x0, tip_fit, args, lb, ub, loss, f_scale, max_nfev):
+    """With the fold search used (a jump region), the same pass also in tip coordinates
+    from ``x0``; the lower cost of the two is kept."""
+    if not tip_fit:
+        return r
+    q0 = p_to_tip(x0, args[2], args[3])
+    if q0 is None:
+        return r
+    try:
+        rt = _tip_lsq(q0, args, lb, ub, loss, f_scale, max_nfev)
+    except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
+        return r
+    return rt if rt.status > 0 and rt.cost < r.cost else r
 
 
 def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="<data>",
@@ -466,7 +517,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
     if args_start is not args:
         best = least_squares(_residual, best.x, args=args, bounds=(lb, ub), x_scale="jac",
                              diff_step=1e-7, max_nfev=200, loss=loss1, f_scale=0.05)
-    n_fold_starts = 0
+    n_fold_starts, tip_fit = 0, False
     if follow:
         args = (omega, a, w_ref, a_ref, True)
         try:
@@ -476,7 +527,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
                 best = rf
         except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
             pass
-        best, n_fold_starts = _fold_search(best, args, lb, ub, loss1)
+        best, n_fold_starts, tip_fit = _fold_search(best, args, lb, ub, loss1)
     r1 = best
     fs = 0.05
     sig = 1.4826 * np.median(np.abs(r1.fun - np.median(r1.fun)))
@@ -485,6 +536,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
         fs = max(2 * sig, 1e-6)
         res = least_squares(_residual, r1.x, args=args, bounds=(lb, ub), x_scale="jac",
                             diff_step=1e-7, loss=loss, f_scale=fs, max_nfev=400)
+        res = _tip_polish(res, r1.x, tip_fit, args, lb, ub, loss, fs, 400)
         if res.status == 0:  # budget exhausted: trust-region steps only lower the cost
             res.status = 1
         if res.status <= 0:
@@ -503,6 +555,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
             try:
                 rl = least_squares(_residual, res.x, args=args, bounds=(lb, ub),
                                    x_scale="jac", diff_step=1e-7, max_nfev=200)
+                rl = _tip_polish(rl, res.x, tip_fit, args, lb, ub, "linear", 1.0, 200)
                 if rl.status >= 0 and np.all(rl.active_mask == 0) and rl.cost <= \
                         0.5 * float(_residual(res.x, *args) @ _residual(res.x, *args)):
                     res, loss_used = rl, "linear"
