@@ -40,6 +40,7 @@ def run(cond, start, n, out, intervals, base=10_000):
     with open(out, "a") as fh:
         for s in range(start, start + n):
             t = time.perf_counter()
+            tc = time.process_time()
             rec = {"condition": cond, "seed": base + s, "intervals": intervals}
             try:
                 h = hb_fit(w, noisy_amplitudes(a, noise, base + s), branch="follow",
@@ -55,6 +56,7 @@ def run(cond, start, n, out, intervals, base=10_000):
                 rec["error"] = f"{type(e).__name__}: {e}"
             rec["truth"] = truth
             rec["seconds"] = round(time.perf_counter() - t, 4)
+            rec["cpu_seconds"] = round(time.process_time() - tc, 4)
             fh.write(json.dumps(rec) + "\n")
             fh.flush()
 
@@ -82,6 +84,8 @@ def summary(files):
                 "not_identified": len(recs) - len(ok),
                 "profile": sum(any("profile" in m for m in r.get("method", [])) for r in ok),
                 "seconds_per_fit": round(float(np.mean([r["seconds"] for r in recs])), 3)}
+        if all("cpu_seconds" in r for r in recs):
+            line["cpu_seconds_per_fit"] = round(float(np.mean([r["cpu_seconds"] for r in recs])), 3)
         for k in KEYS:
             hits = sum(r["ci"][k][0] <= r["truth"][k] <= r["ci"][k][1] for r in ok)
             wid = [r["ci"][k][1] - r["ci"][k][0] for r in ok]

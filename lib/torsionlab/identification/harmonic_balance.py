@@ -345,11 +345,116 @@ def p_to_tip(p, w_ref, a_ref):
     return np.array([p[0], om / w_ref, math.log(at / a_ref), p[3]])
 
 
+def fold_to_p(q, w_ref, a_ref):
+    """Fold coordinates → the fit's scaled parameters p = (ω₀/ω_ref, μ/ω_ref, β, ln F').
+
+    ``q = (ω₀/ω_ref, Ω_f/ω_ref, t, ln F')`` with Ω_f [rad/s] the *exact* end of the
+    resonant (upper) branch — the saddle-node where the HB cubic in ``s = a²ω₀⁴/F²``,
+    ``β_n²s³ + 2β_n d s² + (d² + g²)s − 1 = 0`` (``d = 1 − Ω²/ω₀²``, ``g = 2μΩ/ω₀²``,
+    ``β_n = ¾αF²/ω₀⁶``), has a double root. Eliminating ``d² + g²`` between the cubic and
+    its derivative gives ``y³ + d y² + β_n/2 = 0`` for ``y = β_n s``; with
+    ``D = Ω_f²/ω₀² − 1`` and ``y = D t`` the resonant branch's end is the root with
+    ``t ∈ (2/3, 1)``, and
+
+        β_n = 2D³t²(1 − t),   g² = D²(3t − 1)(1 − t),   μ = g ω₀²/(2Ω_f),
+
+    hardening for Ω_f > ω₀, softening below (``t → 2/3``: the two folds merge; ``t → 1``:
+    the linear limit). A data point lies on the followed upper branch exactly when the
+    sweep reaches it before Ω_f, so "the jump between points k and k + 1" is the box
+    ``Ω_f ∈ (Ω_k, Ω_{k+1})``.
+    """
+    w0, om, t = q[0] * w_ref, q[1] * w_ref, q[2]
+    F = w_ref ** 2 * a_ref * math.exp(q[3])
+    D = om ** 2 / w0 ** 2 - 1
+    beta_n = 2 * D ** 3 * t * t * (1 - t)
+    g2 = D * D * (3 * t - 1) * (1 - t)
+    mu = math.sqrt(max(g2, 0.0)) * w0 ** 2 / (2 * om)
+    alpha = 4 * beta_n * w0 ** 6 / (3 * F ** 2)
+    return np.array([q[0], mu / w_ref, 0.75 * alpha * a_ref ** 2 / w0 ** 2, q[3]])
+
+
+def _t_from_ratio(c):
+    """t ∈ (2/3, 1) with t(1 − t) = c (the fold amplitude relation), clipped."""
+    c = min(max(c, 1e-12), 2 / 9 - 1e-9)
+    return min(max(0.5 * (1 + math.sqrt(1 - 4 * c)), 2 / 3 + 1e-6), 1 - 1e-9)
+
+
+def p_to_fold(p, w_ref, a_ref):
+    """Inverse of :func:`fold_to_p` (the model's resonant-branch end), or None where the
+    model has no fold. ``D`` solves ``D²(3t−1)(1−t) = 4μ²(1+D)/ω₀²`` with ``t(D)`` from
+    ``2D³t²(1−t) = β_n`` (bracketed root)."""
+    from scipy.optimize import brentq
+    w0, mu, alpha, F = _to_phys(p, w_ref, a_ref)
+    beta_n = 0.75 * alpha * F ** 2 / w0 ** 6
+    if beta_n == 0 or not mu > 0:
+        return None
+    sg = 1.0 if beta_n > 0 else -1.0
+
+    def t_of(D):  # t²(1−t) = β_n/(2D³) on (2/3, 1): decreasing from 4/27 to 0
+        c = beta_n / (2 * D ** 3)
+        lo, hi = 2 / 3, 1.0
+        for _ in range(60):
+            m = 0.5 * (lo + hi)
+            lo, hi = (m, hi) if m * m * (1 - m) > c else (lo, m)
+        return 0.5 * (lo + hi)
+
+    def h(D):
+        t = t_of(D)
+        return D * D * (3 * t - 1) * (1 - t) - 4 * mu ** 2 * (1 + D) / w0 ** 2
+    Dmin = sg * 1.5 * abs(beta_n) ** (1 / 3) * (1 + 1e-12)
+    if sg < 0 and Dmin <= -1:
+        return None
+    Dend = max(4 * abs(Dmin), 1.0) if sg > 0 else 1 - 1e-9
+    if not Dend > abs(Dmin):
+        return None
+    Ds = sg * np.geomspace(abs(Dmin), Dend, 80)  # first sign change + → − from the cusp
+    hs = np.array([h(D) for D in Ds])
+    ch = np.flatnonzero((hs[:-1] > 0) & (hs[1:] <= 0))
+    if not ch.size:
+        return None
+    try:
+        D = brentq(h, Ds[ch[0]], Ds[ch[0] + 1], xtol=1e-15, rtol=1e-14)
+    except (ValueError, ZeroDivisionError):  # pragma: no cover
+        return None
+    return np.array([p[0], w0 * math.sqrt(1 + D) / w_ref, t_of(D), p[3]])
+
+
 def fold_candidates(a, frac=FOLD_MIN_FRACTION):
     """Indices k (time order) after which the measured amplitude drops with
     ``a_k ≥ frac·max(a)``: where a followed upper branch may end (a jump down)."""
     a = np.asarray(a, float)
     return np.flatnonzero((a[1:] < a[:-1]) & (a[:-1] >= frac * a.max()))
+
+
+def _cell_box(k, omega, lb, ub, w_ref):
+    """Bounds of the fold coordinates for the jump between points k and k + 1."""
+    o1, o2 = sorted((omega[k], omega[k + 1]))
+    lo = np.array([lb[0], o1 * (1 + 1e-9) / w_ref, 2 / 3 + 1e-9, lb[3]])
+    hi = np.array([ub[0], o2 * (1 - 1e-9) / w_ref, 1 - 1e-12, ub[3]])
+    return lo, hi
+
+
+def _fold_lsq(q0, box, args, lb, ub, loss, f_scale, max_nfev):
+    """``least_squares`` in fold coordinates inside one jump cell (``box``); the result's
+    ``x`` is mapped back to p (``q`` kept, ``fold_at_point`` when Ω_f ends on the cell's
+    edge), ``status`` −1 when p leaves the fit's search box."""
+    w_ref, a_ref = args[2], args[3]
+    lo, hi = box
+    q0 = np.minimum(np.maximum(q0, lo + 1e-12 * np.abs(lo)), hi - 1e-12 * np.abs(hi))
+
+    def fun(q):
+        return _residual(fold_to_p(q, w_ref, a_ref), *args)
+    r = least_squares(fun, q0, bounds=(lo, hi), x_scale="jac", diff_step=1e-7,
+                      max_nfev=max_nfev, loss=loss, f_scale=f_scale)
+    r.q = r.x.copy()
+    r.fold_at_point = bool(r.active_mask[1] != 0)
+    r.x = fold_to_p(r.x, w_ref, a_ref)
+    r.active_mask = np.zeros(4, int)
+    if not (np.all(np.isfinite(r.x)) and np.all(r.x > lb) and np.all(r.x < ub)):
+        r.status = -1
+    elif r.status == 0:  # budget spent: a valid trust-region iterate
+        r.status = 1
+    return r
 
 
 def _tip_lsq(q0, args, lb, ub, loss, f_scale, max_nfev):
@@ -370,8 +475,8 @@ def _tip_lsq(q0, args, lb, ub, loss, f_scale, max_nfev):
     return r
 
 
-def _fold_search(best, args, lb, ub, loss1):
-    """Start set over the fold position for the branch-followed fit (issue 13).
+def _tip_search(best, args, lb, ub, loss1):
+    """Start set over the fold position, first stage (issue 13): tip coordinates.
 
     With points in a jump region the followed residual is discontinuous wherever the
     model's fold crosses a point, so a fit started with the fold on the wrong side of a
@@ -382,14 +487,16 @@ def _fold_search(best, args, lb, ub, loss1):
     the tip placed between the points of every candidate drop k
     (:func:`fold_candidates`: ``Ω_tip = (Ω_k + Ω_{k+1})/2``, ``a_tip = a_k``, ω₀ and F of
     the estimate), ``FOLD_NFEV`` evaluations each; the lowest continues (400 evaluations)
-    and replaces the estimate if its cost is lower. Returns (result, number of starts,
-    whether the fold search ran).
+    and replaces the estimate if its cost is lower. Unconstrained, so a start far off (e.g.
+    ω₀ above the data, a softening estimate of hardening data) can move to the right
+    side; :func:`_fold_search` then settles the fold's cell exactly. Returns (result,
+    number of starts).
     """
     omega, a, w_ref, a_ref, _ = args
     w0, mu, alpha, F = _to_phys(best.x, w_ref, a_ref)
     if not np.any(np.sum(np.isfinite(hb_amplitude_branches(omega, w0, mu, alpha, F)),
                          axis=1) >= 2):
-        return best, 0, False
+        return best, 0
     starts = []
     q_est = p_to_tip(best.x, w_ref, a_ref)
     if q_est is not None:
@@ -414,19 +521,186 @@ def _fold_search(best, args, lb, ub, loss1):
             pass
         if cand.cost < best.cost:
             best = cand
-    return best, len(starts), True
+    return best, len(starts)
 
 
-def _tip_polish(r, x0, tip_fit, args, lb, ub, loss, f_scale, max_nfev):
-    """With the fold search used (a jump region), the same pass also in tip coordinates
-    from ``x0``; the lower cost of the two is kept."""
-    if not tip_fit:
+
+def _fold_search(best, args, lb, ub, loss1):
+    """Start set over the fold position for the branch-followed fit (issue 13).
+
+    With points in a jump region the followed residual is discontinuous wherever the
+    model's fold crosses a point, so a fit started with the fold on the wrong side of a
+    point stays there (e.g. the drop point of an up-sweep compared with a still-existing
+    upper branch: a log residual ≈ 1.8 for a 6× drop), and a fit whose best fold is at a
+    point stalls there. When the estimate has points in a jump region, the fit is
+    repeated in fold coordinates (:func:`fold_to_p`) in every jump cell
+    ``Ω_f ∈ (Ω_k, Ω_{k+1})`` of a candidate drop k (:func:`fold_candidates`) and in the
+    estimate's own cell: within a cell the followed residual is smooth and the cell is a
+    box, so a best fold at a point is an active bound, not a stall. Start: ω₀ and F of the
+    estimate, Ω_f mid-cell (the estimate's own fold in its cell), t from the fold
+    amplitude ``a_k`` (``a_f² = F²/(2ω₀⁴D²t(1 − t))``); ``FOLD_NFEV`` evaluations each,
+    the lowest continues (400). Returns (result or the estimate, number of cells, the
+    winning cell's box or None).
+    """
+    omega, a, w_ref, a_ref, _ = args
+    w0, mu, alpha, F = _to_phys(best.x, w_ref, a_ref)
+    n_root = np.sum(np.isfinite(hb_amplitude_branches(omega, w0, mu, alpha, F)), axis=1)
+    if not np.any(n_root >= 2):
+        return best, 0, None
+    cells = {int(k) for k in fold_candidates(a)}
+    q_est = p_to_fold(best.x, w_ref, a_ref)
+    k_est = None
+    if q_est is not None:  # the estimate's own cell: consecutive points around its fold
+        of = q_est[1] * w_ref
+        for k in range(len(omega) - 1):
+            if (omega[k] - of) * (omega[k + 1] - of) < 0:
+                k_est = k if k_est is None or abs(omega[k] - of) < abs(omega[k_est] - of) \
+                    else k_est
+        if k_est is not None:
+            cells.add(k_est)
+    a_n = F / w0 ** 2
+    cand, cand_box = None, None
+    for k in sorted(cells):
+        box = _cell_box(k, omega, lb, ub, w_ref)
+        if k == k_est:
+            q0 = q_est.copy()
+        else:
+            om = 0.5 * (omega[k] + omega[k + 1])
+            D = om ** 2 / w0 ** 2 - 1
+            if D == 0:
+                continue
+            q0 = np.array([best.x[0], om / w_ref,
+                           _t_from_ratio(a_n ** 2 / (2 * D * D * a[k] ** 2)), best.x[3]])
+        try:
+            r = _fold_lsq(q0, box, args, lb, ub, loss1, 0.05, FOLD_NFEV)
+        except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
+            continue
+        if r.status > 0 and (cand is None or r.cost < cand.cost):
+            cand, cand_box = r, box
+    if cand is not None:
+        try:
+            r = _fold_lsq(cand.q, cand_box, args, lb, ub, loss1, 0.05, 400)
+            if r.status > 0 and r.cost <= cand.cost:
+                cand = r
+        except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
+            pass
+        if cand.cost < best.cost:
+            return cand, len(cells), cand_box
+    return best, len(cells), None
+
+
+def fold_cell_inner(box, args, loss, f_scale, max_nfev=60):
+    """Inner fit of the profile likelihood inside one jump cell, in fold coordinates.
+
+    Returns ``inner(kind, value, p_start) → (cost, p)``: the fit's cost minimised with
+    ``kind`` (``"omega0"`` [rad/s], ``"mu"`` [1/s], ``"damping_ratio"``, ``"alpha"``
+    [1/(rad²s²)]) held at ``value`` and the fold Ω_f inside the cell ``box`` (the jump
+    between the same two points as at the estimate). ω₀ is a fold coordinate; for μ, ζ
+    and α the free coordinates are (ω₀, Ω_f, ln F') and t follows in closed form — from
+    ``g² = D²(3t − 1)(1 − t)`` (μ, ζ: ``t = (2 + √(1 − 3g²/D²))/3``) or
+    ``β_n = 2D³t²(1 − t)`` (α: the largest root of ``t³ − t² + β_n/(2D³) = 0``). Where the
+    held value admits no fold at Ω_f (``3g²/D² ≥ 1``, or β_n/(2D³) outside (0, 4/27)) an
+    extra residual penalises the distance to the admissible set; a solution with a
+    non-zero penalty is rejected (cost ∞). Within the cell the followed residual is
+    smooth, so unlike the fit in (ω₀, μ, β, ln F') it does not stall where the fold meets
+    a point (raw rig T500: the profile of μ ended at the estimate, an independent
+    Nelder–Mead profile is two-sided).
+    """
+    w_ref, a_ref = args[2], args[3]
+    lo, hi = box
+
+    def t_and_pen(kind, value, w0, om, F):
+        D = om ** 2 / w0 ** 2 - 1
+        if D == 0:
+            return 2 / 3 + 1e-9, 1.0
+        if kind in ("mu", "damping_ratio"):
+            mu = value if kind == "mu" else value * w0
+            r = 3 * (2 * mu * om / w0 ** 2) ** 2 / D ** 2
+            if r < 1:
+                return (2 + math.sqrt(1 - r)) / 3, 0.0
+            return 2 / 3 + 1e-9, r - 1 + 1e-9
+        beta_n = 0.75 * value * F ** 2 / w0 ** 6
+        c = beta_n / (2 * D ** 3)
+        if 0 < c < 4 / 27:
+            qq = c - 2 / 27
+            u = (2 / 3) * math.cos(math.acos(min(max(-13.5 * qq, -1.0), 1.0)) / 3)
+            return min(max(u + 1 / 3, 2 / 3 + 1e-12), 1 - 1e-15), 0.0
+        return (2 / 3 + 1e-9, 27 / 4 * (c - 4 / 27)) if c >= 4 / 27 else (1 - 1e-12, -c + 1e-12)
+
+    def inner(kind, value, p_start):
+        q0 = p_to_fold(p_start, w_ref, a_ref)
+        if q0 is None:
+            return math.inf, None
+        q0 = np.minimum(np.maximum(q0, lo + 1e-12 * np.abs(lo)), hi - 1e-12 * np.abs(hi))
+        if kind == "omega0":
+            fix = value / w_ref
+            free = [1, 2, 3]
+
+            def q_of(z):
+                return np.array([fix, z[0], z[1], z[2]]), 0.0
+        else:
+            free = [0, 1, 3]
+
+            def q_of(z):
+                w0, om = z[0] * w_ref, z[1] * w_ref
+                F = w_ref ** 2 * a_ref * math.exp(z[2])
+                t, pen = t_and_pen(kind, value, w0, om, F)
+                return np.array([z[0], z[1], t, z[2]]), pen
+
+        def fun(z):
+            q, pen = q_of(z)
+            r = _residual(fold_to_p(q, w_ref, a_ref), *args)
+            return np.append(r, 10.0 * pen)
+        r = least_squares(fun, q0[free], bounds=(lo[free], hi[free]), x_scale="jac",
+                          diff_step=1e-7, max_nfev=max_nfev, loss=loss, f_scale=f_scale)
+        q, pen = q_of(r.x)
+        if pen > 0:
+            return math.inf, None
+        p = fold_to_p(q, w_ref, a_ref)
+        rr = _residual(p, *args)
+        if loss == "linear":
+            return 0.5 * float(rr @ rr), p
+        return 0.5 * f_scale ** 2 * float(np.sum(_rho(rr / f_scale, loss))), p
+    return inner
+
+
+def estimate_fold_cell(p, omega, w_ref, a_ref, lb, ub):
+    """The jump cell of an estimate: its fold Ω_f (:func:`p_to_fold`) and the two
+    consecutive points (time order) it lies between; None without a fold inside the data.
+
+    Returns a dict with ``fold_hz``, ``between_hz`` (the two points' frequencies [Hz]),
+    ``at_point`` (Ω_f within 1e-6 relative of one of them: the estimate sits on the edge of
+    its cell — a point observed on the upper branch that the fold just reaches, the
+    likelihood's constraint active) and ``box`` (fold-coordinate bounds of the cell).
+    """
+    q = p_to_fold(p, w_ref, a_ref)
+    if q is None:
+        return None
+    of = q[1] * w_ref
+    k_best = None
+    for k in range(len(omega) - 1):
+        if (omega[k] - of) * (omega[k + 1] - of) < 0 and (
+                k_best is None or abs(omega[k] - of) < abs(omega[k_best] - of)):
+            k_best = k
+    if k_best is None:
+        return None
+    pts = (float(omega[k_best]), float(omega[k_best + 1]))
+    return {"fold_hz": float(of / (2 * np.pi)),
+            "between_hz": [x / (2 * np.pi) for x in pts],
+            "at_point": bool(min(abs(of / x - 1) for x in pts) < 1e-6),
+            "box": _cell_box(k_best, omega, lb, ub, w_ref)}
+
+
+def _fold_polish(r, x0, box, args, lb, ub, loss, f_scale, max_nfev):
+    """With a jump cell found (``box``), the same pass also in fold coordinates inside the
+    cell from ``x0``; the lower cost of the two is kept."""
+    if box is None:
         return r
-    q0 = p_to_tip(x0, args[2], args[3])
+    q0 = p_to_fold(x0, args[2], args[3])
     if q0 is None:
         return r
     try:
-        rt = _tip_lsq(q0, args, lb, ub, loss, f_scale, max_nfev)
+        rt = _fold_lsq(q0, box, args, lb, ub, loss, f_scale, max_nfev)
     except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
         return r
     return rt if rt.status > 0 and rt.cost < r.cost else r
@@ -517,7 +791,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
     if args_start is not args:
         best = least_squares(_residual, best.x, args=args, bounds=(lb, ub), x_scale="jac",
                              diff_step=1e-7, max_nfev=200, loss=loss1, f_scale=0.05)
-    n_fold_starts, tip_fit = 0, False
+    n_fold_starts, cell = 0, None
     if follow:
         args = (omega, a, w_ref, a_ref, True)
         try:
@@ -527,7 +801,9 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
                 best = rf
         except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
             pass
-        best, n_fold_starts, tip_fit = _fold_search(best, args, lb, ub, loss1)
+        best, n_tip = _tip_search(best, args, lb, ub, loss1)
+        best, n_cells, cell = _fold_search(best, args, lb, ub, loss1)
+        n_fold_starts = n_tip + n_cells
     r1 = best
     fs = 0.05
     sig = 1.4826 * np.median(np.abs(r1.fun - np.median(r1.fun)))
@@ -536,7 +812,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
         fs = max(2 * sig, 1e-6)
         res = least_squares(_residual, r1.x, args=args, bounds=(lb, ub), x_scale="jac",
                             diff_step=1e-7, loss=loss, f_scale=fs, max_nfev=400)
-        res = _tip_polish(res, r1.x, tip_fit, args, lb, ub, loss, fs, 400)
+        res = _fold_polish(res, r1.x, cell, args, lb, ub, loss, fs, 400)
         if res.status == 0:  # budget exhausted: trust-region steps only lower the cost
             res.status = 1
         if res.status <= 0:
@@ -555,7 +831,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
             try:
                 rl = least_squares(_residual, res.x, args=args, bounds=(lb, ub),
                                    x_scale="jac", diff_step=1e-7, max_nfev=200)
-                rl = _tip_polish(rl, res.x, tip_fit, args, lb, ub, "linear", 1.0, 200)
+                rl = _fold_polish(rl, res.x, cell, args, lb, ub, "linear", 1.0, 200)
                 if rl.status >= 0 and np.all(rl.active_mask == 0) and rl.cost <= \
                         0.5 * float(_residual(res.x, *args) @ _residual(res.x, *args)):
                     res, loss_used = rl, "linear"
@@ -613,6 +889,7 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
     n_multi = int(np.sum(np.sum(np.isfinite(
         hb_amplitude_branches(omega, w0_, mu_, al_, F_)), axis=1) >= 2))
     jump = follow and n_multi > 0
+    fold_info = estimate_fold_cell(res.x, omega, w_ref, a_ref, lb, ub) if jump else None
     args_n = args if jump else (omega, a, w_ref, a_ref, False)
 
     def cost_fn(p):
@@ -639,9 +916,11 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
     unbounded = {}
     n_inner = 0
     if reasons:
+        inner = fold_cell_inner(fold_info["box"], args_n, floss, fsc) \
+            if fold_info is not None else None
         prof, n_inner = profile_intervals(lambda p: _residual(p, *args_n), p_hat, cov_p, s2_lr, tq,
                                           c_min, floss, fsc, lb, ub, w_ref, a_ref,
-                                          two_starts=jump)
+                                          two_starts=jump, inner=inner)
         for k, (lo, hi, blo, bhi) in prof.items():
             ci[k] = (lo, hi)
             if not (blo and bhi):
@@ -685,6 +964,10 @@ def hb_fit(omega, a, *, seed=None, loss: str = "soft_l1", inertia=None, source="
                "cost": float(res.cost), "branch": branch,
                "points_in_jump_region": n_multi, "fold_starts": int(n_fold_starts),
                "alpha_sign_determined": bool(not (ci["alpha"][0] <= 0 <= ci["alpha"][1]))}
+    if fold_info is not None:
+        quality["fold_hz"] = fold_info["fold_hz"]
+        quality["fold_between_points_hz"] = fold_info["between_hz"]
+        quality["fold_at_data_point"] = fold_info["at_point"]
     prof_keys = ("omega0", "natural_frequency_hz", "stiffness_Nm_per_rad", "mu",
                  "damping_ratio", "damping_Nms_per_rad", "alpha")
     if reasons:

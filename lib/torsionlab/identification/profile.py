@@ -164,7 +164,7 @@ def curvature_ratios(cost_fn, p_hat, cov_p, s2, tq, c_min, w_ref, c_a):
 
 
 def _side(kind, sgn, p_hat, cov_p, s2, tq, c_min, resid, loss, f_scale, lb, ub, c_a, w_ref,
-          positive, max_iter=14, max_nfev=60, two_starts=False):
+          positive, max_iter=14, max_nfev=60, two_starts=False, inner=None):
     """One side of the profile interval of ``kind``: (limit, bounded, n_inner)."""
     q_hat, idx = _to_q(p_hat, kind, c_a)
     free = [j for j in range(4) if j != idx]
@@ -213,6 +213,19 @@ def _side(kind, sgn, p_hat, cov_p, s2, tq, c_min, resid, loss, f_scale, lb, ub, 
             if len(starts) == 1 and 2 * (best.cost - c_min) / s2 > tq ** 2 and \
                     not np.allclose(x_prev, x0):
                 starts.append(x_prev)
+        if inner is not None:  # jump: the same fit in fold coordinates inside the cell
+            q_s = np.empty(4)
+            q_s[free] = x0 if best is None else best.x
+            q_s[idx] = psi
+            try:
+                ci, p_i = inner(kind, _phys_value(_with(q_hat, idx, psi), kind, w_ref),
+                                _from_q(q_s, kind, c_a))
+            except (ValueError, np.linalg.LinAlgError, ZeroDivisionError):  # pragma: no cover
+                ci = math.inf
+            if np.isfinite(ci) and (best is None or ci < best.cost):
+                xi = _to_q(p_i, kind, c_a)[0][free]
+                if best is None or ci < best.cost:
+                    return 2 * (ci - c_min) / s2, xi
         if best is None:  # pragma: no cover
             return math.nan, x0
         return 2 * (best.cost - c_min) / s2, best.x
@@ -287,7 +300,7 @@ def _with(q, idx, v):
 
 
 def profile_intervals(resid, p_hat, cov_p, s2, tq, c_min, loss, f_scale, lb, ub, w_ref,
-                      a_ref, kinds=PROFILED, two_starts=False):
+                      a_ref, kinds=PROFILED, two_starts=False, inner=None):
     """Profile-likelihood intervals of ω₀ [rad/s], μ [1/s], ζ and α [1/(rad²s²)].
 
     Parameters
@@ -298,6 +311,11 @@ def profile_intervals(resid, p_hat, cov_p, s2, tq, c_min, loss, f_scale, lb, ub,
         The estimate and its linearised covariance (scaled parameters; may hold NaN).
     s2, tq, c_min : float
         Residual variance Σr²/(n − 4), the Student-t quantile, the fit's cost at p̂.
+    inner : callable, optional
+        ``inner(kind, value, p_start) → (cost, p)``: a second inner fit of the profile at
+        ``value`` of ``kind`` (physical units; ω₀ [rad/s], μ [1/s]) — with a jump, the fit
+        in fold coordinates inside the estimate's jump cell
+        (:func:`~.harmonic_balance.fold_cell_inner`); the lower cost of the two is used.
 
     Returns
     -------
@@ -313,9 +331,9 @@ def profile_intervals(resid, p_hat, cov_p, s2, tq, c_min, loss, f_scale, lb, ub,
     for kind in kinds:
         positive = kind != "alpha"
         lo, blo, n1 = _side(kind, -1, p_hat, cov_p, s2, tq, c_min, resid, loss, f_scale, lb,
-                            ub, c_a, w_ref, positive, two_starts=two_starts)
+                            ub, c_a, w_ref, positive, two_starts=two_starts, inner=inner)
         hi, bhi, n2 = _side(kind, +1, p_hat, cov_p, s2, tq, c_min, resid, loss, f_scale, lb,
-                            ub, c_a, w_ref, positive, two_starts=two_starts)
+                            ub, c_a, w_ref, positive, two_starts=two_starts, inner=inner)
         total += n1 + n2
         out[kind] = (lo, hi, blo, bhi)
     return out, total
