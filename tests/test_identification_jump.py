@@ -100,3 +100,61 @@ def test_fold_candidates_are_the_drops_near_the_top():
     assert w[k[0]] < w[k[0] + 1]
     br = hb_amplitude_branches(w[k[0]:k[0] + 2], W0, mu, alpha, F)
     assert np.sum(np.isfinite(br[0])) == 3 and np.sum(np.isfinite(br[1])) == 1
+
+
+def test_t500_interval_two_sided_and_ends_solve_the_likelihood_ratio_equation():
+    """Raw rig T500 (data/bench/raw_stepped_up_T500.csv, notebook 50's fit): one point lies
+    in the jump region and the estimate's fold sits exactly at the last point observed on
+    the upper branch (31.057 Hz; ``fold_at_data_point``: the constraint "that point is on
+    the upper branch" is active). The profile of μ there once ended at the estimate (an
+    inner fit stalling where the fold meets the point: interval [2.11935, 2.12628] with the
+    estimate 2.12628). Now both ends are where the fit's own cost (soft_l1 with the fit's
+    scale, followed branch), minimised over ω₀, α, F by an independent Nelder–Mead, has
+    risen by t²·s²/2 — the interval is two-sided and is the likelihood-ratio set."""
+    import json
+    from pathlib import Path
+
+    from scipy import stats
+    from torsionlab.identification.harmonic_balance import _influence
+    from torsionlab.identification.pipeline import identify, to_frf
+    path = Path(__file__).resolve().parents[1] / "data/bench/raw_stepped_up_T500.csv"
+    frf = to_frf(path)
+    h = identify(frf, inertia=28.0)
+    w, x = frf.omega, frf.amplitude_rad
+    q = h.quality
+    assert q["branch"] == "follow" and q["points_in_jump_region"] == 1
+    assert q["fold_at_data_point"] is True
+    assert q["fold_between_points_hz"][0] == pytest.approx(31.057, abs=1e-3)
+    fs = 2 * q["robust_scale"]
+    la = np.log(x)
+
+    def resid(w0, mu, al, Fv):
+        r = np.log(hb_amplitude_followed(w, x, w0, mu, al, Fv)) - la
+        return np.where(np.isfinite(r), r, 10.0)
+
+    def cost(r):
+        return fs ** 2 * float(np.sum(np.sqrt(1 + (r / fs) ** 2) - 1))
+    th = (h.omega0, h.mu, h.alpha, h.forcing)
+    r0 = resid(*th)
+    c_min = cost(r0)
+    assert c_min == pytest.approx(q["cost"], rel=1e-6)
+    dof = len(w) - 4
+    psi, dpsi = _influence(r0, "soft_l1", fs)
+    s2 = float(psi @ psi) / dof / float(np.mean(dpsi))
+    t2 = stats.t.ppf(0.975, dof) ** 2
+    p = h.params["mu"]
+    assert p.ci_low < h.mu < p.ci_high
+    assert p.ci_high - h.mu > 0.5 * (h.mu - p.ci_low)  # not collapsed onto the estimate
+    for end, fas in ((p.ci_low, (1.0,)), (p.ci_high, (1.0, 1.01))):
+        # starts: the estimate's ω₀, F, with α also scaled up for the upper end (a larger
+        # α extends the upper branch, keeping the point on it when μ is raised); the lowest
+        # minimum counts
+        r = min((minimize(lambda v: cost(resid(h.omega0 * v[0], end, h.alpha * v[1],
+                                               h.forcing * v[2])),
+                          [1.0, fa, 1.0], method="Nelder-Mead",
+                          options={"xatol": 1e-9, "fatol": 1e-14, "maxiter": 1500})
+                 for fa in fas), key=lambda r: r.fun)
+        assert 2 * (r.fun - c_min) / s2 == pytest.approx(t2, rel=0.05), end
+    # for the record (not asserted): the rig's truth μ = 2.1347 lies above this interval;
+    # its one-term HB fold is at 31.044 Hz, 0.04 % below the point the simulated rig was
+    # still on the upper branch at (model-form error at the fold, data/bench/VALIDATION.md)
