@@ -43,8 +43,11 @@ def _objective(w, x, alpha_ref, loss, f_scale):
 def test_jump_fit_reaches_the_minimum_of_its_objective(seed):
     """The estimate's cost is within 2 % of (or below) the minimum an independent
     Nelder–Mead finds from the truth and from the estimate, and the estimate is within
-    the issue's accuracy (f0 1 %, ζ 10 %, α 15 %; at 3 % noise the Cramér–Rao spread of
-    this design is f0 ≈ 0.1 %, ζ ≈ 2 %, α ≈ 3 %)."""
+    the issue's accuracy (f0 1 %, ζ 10 %, α 15 %). For scale: the smooth-model
+    Cramér–Rao bound of this design (``cramer_rao(..., branch="follow")``) is f0 0.14 %,
+    ζ 5.3 %, α 3.9 %; the estimator's spread over dev seeds 50000–50049 is f0 0.12 %, ζ
+    1.8 %, α 2.6 % — below the bound in ζ because the jump's position carries information
+    the bound (a differentiable model) does not count."""
     w, a, mu, alpha, noise = _design("jump_up")
     x = noisy_amplitudes(a, noise, seed)
     h = hb_fit(w, x, branch="follow", intervals="wald")
