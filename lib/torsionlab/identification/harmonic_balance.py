@@ -26,6 +26,15 @@ loss) and no residual beyond ``OUTLIER_SIGMAS`` = 4 robust standard deviations (
 pass is plain least squares. Multi-start from the paper's estimate and peak/half-power
 estimates with β = 0, ±0.05, ±0.2.
 
+Jumps (``branch="follow"``, points in a jump region at the estimate): the followed residual
+is discontinuous wherever the model's fold crosses a point, so the search is repeated over
+the fold's position — first in tip coordinates (:func:`tip_to_p`) from the estimate and from
+a tip placed at every candidate drop (:func:`fold_candidates`), then in exact fold
+coordinates (:func:`fold_to_p`) inside every candidate jump cell ``Ω_f ∈ (Ω_k, Ω_{k+1})``
+(box bounds: a best fold at a data point is an active bound), lowest cost kept; the final
+passes and the profile's inner fits also run in the estimate's cell (``fit_quality``:
+``fold_starts``, ``fold_hz``, ``fold_between_points_hz``, ``fold_at_data_point``).
+
 Uncertainty: ``s²(JᵀJ)⁻¹`` (s² = Σr²/(n − 4); for a robust final estimate Huber's
 sandwich scale Σψ²/(n − 4)/mean(ψ')²) mapped to physical parameters by the delta method,
 95 % intervals with Student's t — unless the stated rule of :mod:`.profile` (few points,
