@@ -32,6 +32,13 @@ likelihood ratio is rounding noise) nor from 1000 degrees of freedom on (the asy
 regime; a file of 1e5 points would otherwise pay for dozens of re-fits), unless the Wald
 covariance is not finite.
 
+Jumps: with points in a jump region the fit's residual follows the branch and is
+discontinuous where the model's fold crosses a point; each inner fit is then repeated in
+fold coordinates inside the estimate's jump cell (``inner``, see
+:func:`~.harmonic_balance.fold_cell_inner`) and the lower cost is used, so the profile is
+not cut short where the set of parameters keeping the fold between the same two points is
+thin in (ω₀, μ, β, ln F) (raw rig T500: the μ interval once ended at the estimate).
+
 Inner fits: each starts on the linearised profile path from the nearest point already
 profiled. A point that comes out *outside* the interval from that start alone is
 re-fitted from the last solution inside the interval and the lower cost is kept (also
@@ -223,9 +230,7 @@ def _side(kind, sgn, p_hat, cov_p, s2, tq, c_min, resid, loss, f_scale, lb, ub, 
             except (ValueError, np.linalg.LinAlgError, ZeroDivisionError):  # pragma: no cover
                 ci = math.inf
             if np.isfinite(ci) and (best is None or ci < best.cost):
-                xi = _to_q(p_i, kind, c_a)[0][free]
-                if best is None or ci < best.cost:
-                    return 2 * (ci - c_min) / s2, xi
+                return 2 * (ci - c_min) / s2, _to_q(p_i, kind, c_a)[0][free]
         if best is None:  # pragma: no cover
             return math.nan, x0
         return 2 * (best.cost - c_min) / s2, best.x
