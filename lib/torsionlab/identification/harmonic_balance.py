@@ -458,6 +458,13 @@ def _fold_lsq(q0, box, args, lb, ub, loss, f_scale, max_nfev):
     r.q = r.x.copy()
     r.fold_at_point = bool(r.active_mask[1] != 0)
     r.x = fold_to_p(r.x, w_ref, a_ref)
+    return _mapped_status(r, lb, ub)
+
+
+def _mapped_status(r, lb, ub):
+    """A transformed-coordinate ``least_squares`` result (``r.x`` already mapped back to p)
+    in the form of a p-space one: no active bounds in p, ``status`` −1 when p leaves the fit's
+    search box (lb, ub), a spent budget (status 0) counted as a valid trust-region iterate."""
     r.active_mask = np.zeros(4, int)
     if not (np.all(np.isfinite(r.x)) and np.all(r.x > lb) and np.all(r.x < ub)):
         r.status = -1
@@ -476,12 +483,7 @@ def _tip_lsq(q0, args, lb, ub, loss, f_scale, max_nfev):
     r = least_squares(fun, q0, x_scale="jac", diff_step=1e-7, max_nfev=max_nfev, loss=loss,
                       f_scale=f_scale)
     r.x = tip_to_p(r.x, w_ref, a_ref)
-    r.active_mask = np.zeros(4, int)
-    if not (np.all(np.isfinite(r.x)) and np.all(r.x > lb) and np.all(r.x < ub)):
-        r.status = -1
-    elif r.status == 0:  # budget spent: a valid trust-region iterate
-        r.status = 1
-    return r
+    return _mapped_status(r, lb, ub)
 
 
 def _tip_search(best, args, lb, ub, loss1):
