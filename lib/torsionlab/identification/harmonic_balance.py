@@ -536,6 +536,18 @@ def _tip_search(best, args, lb, ub, loss1):
 
 
 
+def _bracketing_cell(omega, of):
+    """Index k of the consecutive points (time order) with Ω_k and Ω_{k+1} on either side of
+    the fold Ω_f = ``of`` [rad/s] — the one with Ω_k nearest Ω_f where the sweep crosses it
+    more than once — or None."""
+    k_best = None
+    for k in range(len(omega) - 1):
+        if (omega[k] - of) * (omega[k + 1] - of) < 0 and (
+                k_best is None or abs(omega[k] - of) < abs(omega[k_best] - of)):
+            k_best = k
+    return k_best
+
+
 def _fold_search(best, args, lb, ub, loss1):
     """Start set over the fold position for the branch-followed fit (issue 13).
 
@@ -562,11 +574,7 @@ def _fold_search(best, args, lb, ub, loss1):
     q_est = p_to_fold(best.x, w_ref, a_ref)
     k_est = None
     if q_est is not None:  # the estimate's own cell: consecutive points around its fold
-        of = q_est[1] * w_ref
-        for k in range(len(omega) - 1):
-            if (omega[k] - of) * (omega[k + 1] - of) < 0:
-                k_est = k if k_est is None or abs(omega[k] - of) < abs(omega[k_est] - of) \
-                    else k_est
+        k_est = _bracketing_cell(omega, q_est[1] * w_ref)
         if k_est is not None:
             cells.add(k_est)
     a_n = F / w0 ** 2
@@ -688,11 +696,7 @@ def estimate_fold_cell(p, omega, w_ref, a_ref, lb, ub):
     if q is None:
         return None
     of = q[1] * w_ref
-    k_best = None
-    for k in range(len(omega) - 1):
-        if (omega[k] - of) * (omega[k + 1] - of) < 0 and (
-                k_best is None or abs(omega[k] - of) < abs(omega[k_best] - of)):
-            k_best = k
+    k_best = _bracketing_cell(omega, of)
     if k_best is None:
         return None
     pts = (float(omega[k_best]), float(omega[k_best + 1]))

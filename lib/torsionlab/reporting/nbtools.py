@@ -192,8 +192,9 @@ def _save_format(fig, target, ext: str, name: str, bbox, dpi: int = 150):
     :func:`_render_once` fixed the positions and left only matplotlib's place-holder engine),
     and with any engine set, even that place-holder, ``savefig`` first draws the whole figure
     once more without output ("to make sure constrained layout works") before the draw that
-    writes the file: half the cost of an SVG. The file is the same byte for byte
-    (``tests/test_report_figures.py``).
+    writes the file: half the cost of an SVG. The PNG is unchanged; the SVG is the same
+    drawing (the same markup, coordinates within 1e-5 pt; clip-path ids and last digits may
+    differ: ``tests/test_report_fastpaths.py``).
     """
     import matplotlib
     meta = {"Date": None} if ext == "svg" else {"Software": None}
